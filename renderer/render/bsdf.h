@@ -1,8 +1,6 @@
 #pragma once
 // The three surfaces the scenes need, each exactly: Lambertian, ideal mirror, smooth dielectric.
 // Directions point away from the surface; `wo` is toward the viewer.
-#include <optional>
-
 #include <glm/vec2.hpp>
 #include <glm/vec3.hpp>
 
@@ -19,10 +17,11 @@ struct BsdfSample {
   bool specular;        // a delta lobe: no light sampling, no MIS
 };
 
-// A direction for the next bounce. `normal` is the front-face geometric normal. Returns nothing
-// when the sample carries no energy (grazing or below the surface).
-std::optional<BsdfSample> sample_bsdf(const Material& material, const glm::vec3& normal, const glm::vec3& wo,
-                                      glm::dvec2 u, Hemisphere hemisphere);
+// A direction for the next bounce, into `out`. `normal` is the front-face geometric normal.
+// False when the sample carries no energy (grazing or below the surface). An out-parameter, as
+// for Lights::sample: it stays in registers on the path tracer's hot loop.
+bool sample_bsdf(const Material& material, const glm::vec3& normal, const glm::vec3& wo, glm::dvec2 u,
+                 Hemisphere hemisphere, BsdfSample& out);
 
 // Lambertian f = albedo / pi and the pdf `hemisphere` sampling would have given wi (cos_wi > 0).
 inline glm::vec3 lambert_f(const Material& material) { return material.base_color * float(1.0 / kPi); }

@@ -18,7 +18,7 @@ Lights::Lights(const SceneData& scene, const EmbreeScene& geometry)
     const TriangleRecord& triangle = geometry.triangle(t);
     light_of_triangle_[t] = static_cast<uint32_t>(lights_.size());
     lights_.push_back({triangle.p0, triangle.edge1, triangle.edge2, triangle.normal, material.emission, 0.0f,
-                       material.double_sided});
+                       material.double_sided, 0.0, 0.0});
     area.push_back(triangle.area);
     // Power of a Lambertian emitter: pi * L * area per emitting side.
     power.push_back(luminance(material.emission) * triangle.area * (material.double_sided ? 2.0 : 1.0) * kPi);
@@ -34,28 +34,39 @@ Lights::Lights(const SceneData& scene, const EmbreeScene& geometry)
     if (choice > 0.0f) lights_[i].area_pdf = choice / area[i];
   }
   cdf_.back() = 1.0;
+  for (size_t i = 0; i < lights_.size(); ++i) {
+    lights_[i].cdf_low = i == 0 ? 0.0 : cdf_[i - 1];
+    const double width = cdf_[i] - lights_[i].cdf_low;
+    // Lights without power are never chosen (upper_bound skips empty intervals).
+    lights_[i].inverse_width = width > 0.0 ? 1.0 / width : 0.0;
+  }
 }
 
-std::optional<LightSample> Lights::sample(const glm::vec3& p, glm::dvec2 u) const {
+bool Lights::sample(const glm::vec3& p, glm::dvec2 u, LightSample& out) const {
   const size_t index =
       std::min<size_t>(std::upper_bound(cdf_.begin(), cdf_.end(), u.x) - cdf_.begin(), lights_.size() - 1);
   const Light& light = lights_[index];
   // The rescaling stays in double: the light's interval of the CDF may be narrow.
-  const double low = index == 0 ? 0.0 : cdf_[index - 1];
-  const glm::vec2 b = sample_triangle_barycentrics(unit_float((u.x - low) / (cdf_[index] - low)), unit_float(u.y));
+  const glm::vec2 b =
+      sample_triangle_barycentrics(unit_float((u.x - light.cdf_low) * light.inverse_width), unit_float(u.y));
   const glm::vec3 point = light.p0 + b.x * light.edge1 + b.y * light.edge2;
   const glm::vec3 to_light = point - p;
   const float distance_squared = glm::dot(to_light, to_light);
-  if (!(distance_squared > 0.0f)) return std::nullopt;
+  if (!(distance_squared > 0.0f)) return false;
   const glm::vec3 wi = to_light / std::sqrt(distance_squared);
   glm::vec3 normal = light.normal;
   float cos_light = -glm::dot(wi, normal);
   if (cos_light <= 0.0f) {
-    if (!light.double_sided) return std::nullopt;
+    if (!light.double_sided) return false;
     normal = -normal;
     cos_light = -cos_light;
   }
-  return LightSample{point, wi, normal, light.radiance, solid_angle_pdf(light, distance_squared, cos_light)};
+  out.point = point;
+  out.direction = wi;
+  out.normal = normal;
+  out.radiance = light.radiance;
+  out.pdf_solid_angle = solid_angle_pdf(light, distance_squared, cos_light);
+  return true;
 }
 
 glm::vec3 Lights::emitted(uint32_t triangle, const glm::vec3& toward) const {

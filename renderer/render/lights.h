@@ -2,7 +2,6 @@
 // Area lights: every emissive triangle, chosen with probability proportional to its power and
 // sampled uniformly by area. Emission is one-sided (front face) unless the material is double-sided.
 #include <cstdint>
-#include <optional>
 #include <vector>
 
 #include <glm/vec2.hpp>
@@ -28,11 +27,13 @@ class Lights {
   // Whether there is anything to sample (emitters of zero total power are only hit, never sampled).
   bool empty() const { return cdf_.empty(); }
 
-  // A point on a light for shading point `p`; nothing when the chosen light faces away. One 2D
+  // A point on a light for shading point `p`, into `out`; false when the chosen light faces
+  // away. (An out-parameter, not std::optional: returning the 56-byte record through the stack
+  // cost a store-forwarding stall per shadow ray.) One 2D
   // sample does both: u.x picks the light by power and is then rescaled within that light's
   // interval of the CDF to pick the point, so stratification of u carries over to the point
   // and direct lighting is a 2D problem per vertex (pixel 2D + light 2D = the chapter's 4D).
-  std::optional<LightSample> sample(const glm::vec3& p, glm::dvec2 u) const;
+  bool sample(const glm::vec3& p, glm::dvec2 u, LightSample& out) const;
 
   // Radiance leaving triangle `triangle` toward direction `toward` (unit, pointing away from it).
   glm::vec3 emitted(uint32_t triangle, const glm::vec3& toward) const;
@@ -49,6 +50,8 @@ class Lights {
     glm::vec3 radiance;
     float area_pdf;  // probability of choosing this light / its area: the pdf per unit area
     bool double_sided;
+    double cdf_low;          // where this light's interval of the CDF starts
+    double inverse_width;    // 1 / the interval's width: rescales u.x into it without a division
   };
   static constexpr uint32_t kNotALight = ~0u;
   // Solid-angle pdf of a point at squared distance `distance_squared` seen at cosine `cos_light`.

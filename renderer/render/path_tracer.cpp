@@ -65,10 +65,11 @@ glm::dvec3 PathTracer::trace_branch(const PixelSample& sample, SurfaceHit hit, g
       direct_light(sample, dimension, hit, surface, facing, throughput * branch_weight, shadows, counters);
     }
 
-    const std::optional<BsdfSample> bsdf =
-        sample_bsdf(surface, normal, wo, sampler_.get_2d(sample, dimension + kBsdfOffset), settings_.hemisphere);
-    if (!bsdf || is_black(bsdf->weight)) break;
-    glm::vec3 next_throughput = throughput * bsdf->weight;
+    BsdfSample bsdf;
+    if (!sample_bsdf(surface, normal, wo, sampler_.get_2d(sample, dimension + kBsdfOffset), settings_.hemisphere, bsdf) ||
+        is_black(bsdf.weight))
+      break;
+    glm::vec3 next_throughput = throughput * bsdf.weight;
     if (settings_.roulette.mode != RouletteMode::off && depth >= settings_.roulette.start_depth) {
       // Eq. 15.3: continue with probability P and divide by P, so the estimate stays unbiased.
       const float survive = survival_probability(surface, next_throughput);
@@ -78,25 +79,25 @@ glm::dvec3 PathTracer::trace_branch(const PixelSample& sample, SurfaceHit hit, g
     throughput = next_throughput;
 
     const glm::vec3 origin =
-        offset_ray_origin(hit.point, glm::dot(bsdf->direction, normal) >= 0.0f ? normal : -normal);
+        offset_ray_origin(hit.point, glm::dot(bsdf.direction, normal) >= 0.0f ? normal : -normal);
     ++counters.bounce_rays;
     SurfaceHit next;
-    if (!geometry_.intersect(origin, bsdf->direction, next)) {
+    if (!geometry_.intersect(origin, bsdf.direction, next)) {
       radiance += glm::dvec3(throughput * background_);
       break;
     }
-    const glm::vec3 emitted = lights_.emitted(next.triangle, -bsdf->direction);
+    const glm::vec3 emitted = lights_.emitted(next.triangle, -bsdf.direction);
     if (!is_black(emitted)) {
       // With NEE, light sampling also finds this emitter from a diffuse vertex: combine by MIS,
       // or leave direct light to light sampling alone when MIS is off.
       float weight = 1.0f;
-      if (settings_.nee && !bsdf->specular)
-        weight = settings_.mis ? power_heuristic(bsdf->pdf, lights_.pdf_solid_angle(next.triangle, hit.point, next.point))
+      if (settings_.nee && !bsdf.specular)
+        weight = settings_.mis ? power_heuristic(bsdf.pdf, lights_.pdf_solid_angle(next.triangle, hit.point, next.point))
                                : 0.0f;
       radiance += glm::dvec3(throughput * emitted * weight);
     }
     hit = next;
-    wo = -bsdf->direction;
+    wo = -bsdf.direction;
     if (depth + 1 == depth_cap_) {
       ++(settings_.max_depth == kUnboundedDepth ? counters.safety_cap_paths : counters.depth_cut_paths);
       break;
@@ -108,15 +109,17 @@ glm::dvec3 PathTracer::trace_branch(const PixelSample& sample, SurfaceHit hit, g
 void PathTracer::direct_light(const PixelSample& sample, uint32_t dimension, const SurfaceHit& hit,
                               const Material& material, const glm::vec3& facing_normal, const glm::vec3& throughput,
                               ShadowBatch& shadows, RenderCounters& counters) const {
-  const std::optional<LightSample> light = lights_.sample(hit.point, sampler_.get_2d(sample, dimension + kLightOffset));
-  if (!light || !(light->pdf_solid_angle > 0.0f)) return;
-  const float cos_surface = glm::dot(light->direction, facing_normal);
+  LightSample light;
+  if (!lights_.sample(hit.point, sampler_.get_2d(sample, dimension + kLightOffset), light) ||
+      !(light.pdf_solid_angle > 0.0f))
+    return;
+  const float cos_surface = glm::dot(light.direction, facing_normal);
   if (cos_surface <= 0.0f) return;
   ++counters.shadow_rays;
   const float weight =
-      settings_.mis ? power_heuristic(light->pdf_solid_angle, lambert_pdf(cos_surface, settings_.hemisphere)) : 1.0f;
-  shadows.add(offset_ray_origin(hit.point, facing_normal), offset_ray_origin(light->point, light->normal),
-              throughput * lambert_f(material) * light->radiance * (cos_surface * weight / light->pdf_solid_angle));
+      settings_.mis ? power_heuristic(light.pdf_solid_angle, lambert_pdf(cos_surface, settings_.hemisphere)) : 1.0f;
+  shadows.add(offset_ray_origin(hit.point, facing_normal), offset_ray_origin(light.point, light.normal),
+              throughput * lambert_f(material) * light.radiance * (cos_surface * weight / light.pdf_solid_angle));
 }
 
 float PathTracer::survival_probability(const Material& material, const glm::vec3& throughput) const {
