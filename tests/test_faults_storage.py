@@ -102,6 +102,25 @@ def test_full_results_folder_stops_with_one_line_and_a_rerun_finishes(mcrt, moun
     assert study_jobs_done(mcrt) == 18
 
 
+def test_full_disk_under_plots_and_pages_prints_one_line_and_keeps_every_result(mcrt, mount_point):
+    config = mcrt.write_config(tiny_study(axes={"spp": [1, 4]}, seeds=[0]))
+    mcrt.run("run", config, "--no-plots", "--no-html", "--quiet")
+    before = finished_results(mcrt)
+    full = mount_point("full-plots")
+    _mount("-t", "tmpfs", "-o", "size=64k", "tmpfs", full)
+    free = os.statvfs(full)
+    (full / "filler").write_bytes(b"\0" * (free.f_bavail * free.f_frsize))
+    for command in (["plot", "tiny", "-o", full / "plots"],
+                    ["report", "tiny", "--html", "-o", full / "page"]):
+        stopped = mcrt.run(*command, check=False)
+        assert stopped.returncode == 1, stopped.stderr
+        line = one_line(stopped.stderr, "mcrt: cannot write")
+        assert "No space left on device" in line and "every result is recorded" in line, line
+        assert str(full) in line, line
+    assert_results_kept(mcrt, before)
+    assert_database_intact(mcrt)
+
+
 def test_read_only_results_folder_loses_nothing_and_a_rerun_finishes(mcrt, mount_point):
     config = mcrt.write_config(tiny_study(axes={"spp": [1, 4]}))
     # (1) The renders folder read-only, the database writable: the references are built, the

@@ -8,7 +8,8 @@ from pathlib import Path
 
 from .config import ConfigError, load_study
 from .integrate_study import is_integration_config
-from .paths import DEFAULT_DB, ResultsFolder, ResultsUnwritable, find_renderer, renderer_version
+from .paths import (DEFAULT_DB, ResultsFolder, ResultsUnwritable, find_renderer, renderer_version,
+                    report_files_unwritable)
 from .verdict import expectation_errors
 
 EXIT_BAD_INPUT = 2
@@ -97,11 +98,12 @@ def command_write_up(args):
     for study in args.studies:
         if store.study_id(study) is None:
             _fail("STUDY", [f"no study named {study!r} in {args.db}"])
-    for study in args.studies:
-        command = f"scripts/run-studies.sh {study}"
-        print(write_study_report(store, study, args.results / study, version, command,
-                                 renderer))
-    print(write_index(args.results))
+    with report_files_unwritable(args.db, args.results):
+        for study in args.studies:
+            command = f"scripts/run-studies.sh {study}"
+            print(write_study_report(store, study, args.results / study, version, command,
+                                     renderer))
+        print(write_index(args.results))
 
 
 def command_plan(args):
@@ -144,21 +146,27 @@ def command_run(args):
         executor.close()
     report = build_report(store, plan.study.name)
     print(FORMATS["md"](report))
+    with report_files_unwritable(args.db, ResultsFolder(args.db).root):
+        _write_run_outputs(args, store, report)
+    counts = store.study_status_counts(plan.study.name)
+    return 0 if set(counts) == {"done"} else 1
+
+
+def _write_run_outputs(args, store, report) -> None:
+    """The plots and the study page `mcrt run` leaves beside the database."""
     plot_paths = []
     if not args.no_plots:
         from .plot import plot_study
 
-        folder = ResultsFolder(args.db).inside("plots", plan.study.name)
+        folder = ResultsFolder(args.db).inside("plots", report.study)
         plot_paths = plot_study(store, report, folder)
         for path in plot_paths:
             print(f"plot: {path}")
     if not args.no_html:
         from .html_report import write_html_report
 
-        page = ResultsFolder(args.db).inside("html", plan.study.name, "index.html")
+        page = ResultsFolder(args.db).inside("html", report.study, "index.html")
         print(f"page: {write_html_report(store, report, page, plot_paths)}")
-    counts = store.study_status_counts(plan.study.name)
-    return 0 if set(counts) == {"done"} else 1
 
 
 def command_report(args):
@@ -176,8 +184,9 @@ def command_report(args):
 
     # The page embeds the plots; the PNGs stay beside it as files too.
     folder = Path(args.output) if args.output else ResultsFolder(args.db).inside("html", args.study)
-    print(write_html_report(store, report, folder / "index.html",
-                            plot_study(store, report, folder), all_seeds=args.all_seeds))
+    with report_files_unwritable(args.db, folder):
+        print(write_html_report(store, report, folder / "index.html",
+                                plot_study(store, report, folder), all_seeds=args.all_seeds))
 
 
 def command_plot(args):
@@ -187,8 +196,9 @@ def command_plot(args):
     store = _open_store(args, read_only=True)
     if store.study_id(args.study) is None:
         _fail("STUDY", [f"no study named {args.study!r} in {args.db}"])
-    for path in plot_study(store, build_report(store, args.study), Path(args.output)):
-        print(path)
+    with report_files_unwritable(args.db, Path(args.output)):
+        for path in plot_study(store, build_report(store, args.study), Path(args.output)):
+            print(path)
 
 
 def command_query(args):

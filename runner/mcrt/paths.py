@@ -1,5 +1,6 @@
 """Where things are: the repository, the renderer, the results folder and what may be written."""
 
+import contextlib
 import os
 import subprocess
 from pathlib import Path
@@ -33,6 +34,22 @@ class ResultsUnwritable(Exception):
     """A write below the results folder failed: a full disk, a read-only mount. The run stops at
     once, since every later write would fail alike; every result recorded stays, and the jobs in
     hand are claimed again by the next run, which sees this process gone."""
+
+
+@contextlib.contextmanager
+def report_files_unwritable(db_path: Path, folder: Path):
+    """Plots, study pages and write-ups are made from the database after every result is
+    recorded, so a full or read-only folder there costs only those files: one line names the
+    file and how to write them again, instead of a traceback."""
+    try:
+        yield
+    except OSError as error:
+        # matplotlib writes through an open file object, so its errors name no file.
+        where = error.filename or f"into {folder}"
+        raise ResultsUnwritable(
+            f"cannot write {where}: {error.strerror or error}; every result is recorded in "
+            f"{db_path}. Free space or make the folder writable, then `mcrt report STUDY --html` "
+            f"or `mcrt plot STUDY -o DIR` writes the files again") from error
 
 
 class ResultsFolder:
