@@ -103,8 +103,8 @@ void bench_scene(const std::string& scene_path, const BenchOptions& options) {
   renderer.render(1, recorded);
   renderer.geometry().record_rays(nullptr);
 
-  std::printf("%-8s %14s %12s %16s %10s %18s\n", "threads", "paths/s", "Mrays/s", "bare Mrays/s", "fraction",
-              "bare x16 Mrays/s");
+  std::printf("%-8s %14s %12s %16s %10s %18s %16s\n", "threads", "paths/s", "Mrays/s", "bare Mrays/s", "fraction",
+              "bare x16 Mrays/s", "bound paths/s");
   for (unsigned threads : {1u, 2u}) {
     std::vector<double> render_times, replay_times, packet_replay_times, fractions;
     RenderCounters counters;
@@ -119,9 +119,13 @@ void bench_scene(const std::string& scene_path, const BenchOptions& options) {
       fractions.push_back((counters.rays() / render_times.back()) / (rays.size() / replay_times.back()));
     }
     const double render_s = median(render_times);
-    std::printf("%-8u %14.0f %12.2f %16.2f %9.0f%% %18.2f\n", threads, counters.camera_paths / render_s,
+    // What any renderer tracing this ray mix with this Embree could reach if shading were free:
+    // the faster bare replay's rays/s over the mix's rays per camera path.
+    const double bare_best_s = std::min(median(replay_times), median(packet_replay_times));
+    std::printf("%-8u %14.0f %12.2f %16.2f %9.0f%% %18.2f %16.0f\n", threads, counters.camera_paths / render_s,
                 counters.rays() / render_s * 1e-6, rays.size() / median(replay_times) * 1e-6,
-                100.0 * median(fractions), rays.size() / median(packet_replay_times) * 1e-6);
+                100.0 * median(fractions), rays.size() / median(packet_replay_times) * 1e-6,
+                recorded.camera_paths / bare_best_s);
   }
   std::printf("ray mix: %llu camera, %llu bounce, %llu shadow rays per frame\n",
               (unsigned long long)recorded.camera_rays, (unsigned long long)recorded.bounce_rays,
