@@ -53,7 +53,7 @@ bool Lights::sample(const glm::vec3& p, glm::dvec2 u, LightSample& out) const {
   const glm::vec3 to_light = point - p;
   const float distance_squared = glm::dot(to_light, to_light);
   if (!(distance_squared > 0.0f)) return false;
-  const glm::vec3 wi = to_light / std::sqrt(distance_squared);
+  const glm::vec3 wi = to_light * (1.0f / std::sqrt(distance_squared));  // glm's vec / scalar divides thrice
   glm::vec3 normal = light.normal;
   float cos_light = -glm::dot(wi, normal);
   if (cos_light <= 0.0f) {

@@ -74,7 +74,7 @@ glm::dvec3 PathTracer::trace_branch(const PixelSample& sample, SurfaceHit hit, g
       // Eq. 15.3: continue with probability P and divide by P, so the estimate stays unbiased.
       const float survive = survival_probability(surface, next_throughput);
       if (!(sampler_.get_1d(sample, dimension + kRouletteOffset) < survive)) break;
-      next_throughput /= survive;
+      next_throughput *= 1.0f / survive;  // one division, not glm's three
     }
     throughput = next_throughput;
 
