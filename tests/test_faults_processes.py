@@ -146,3 +146,47 @@ exec {renderer} "$@"
     assert_results_kept(mcrt, kept)
     assert mcrt.scalar("SELECT COUNT(*) FROM jobs WHERE status != 'done'") == 0
 
+
+
+def _other_build(renderer, tmp_path):
+    """A worker (on Dask: another machine) whose mcrt-render is another build: `--version` is
+    asked of the runner's renderer, the results come back from the other one."""
+    other = tmp_path / "other-build-render"
+    other.write_text(f"""#!/bin/sh
+if [ "$1" = "render" ] || [ "$1" = "integrate" ]; then
+  {renderer} "$@" | sed 's/"renderer_version":"[^"]*"/"renderer_version":"0.0.1-other"/'
+  exit 0
+fi
+exec {renderer} "$@"
+""")
+    other.chmod(other.stat().st_mode | stat.S_IEXEC)
+    return other, os.popen(f"{renderer} --version").read().strip()
+
+
+def test_a_worker_with_another_renderer_version_files_nothing(mcrt, renderer, tmp_path):
+    other, version = _other_build(renderer, tmp_path)
+    path = mcrt.write_config(tiny_study(axes={"spp": [1, 4]}, seeds=[0]))
+    mismatched = mcrt.run("run", path, "--no-plots", "--no-html", "--quiet", renderer=other,
+                          check=False)
+    assert mismatched.returncode == 1
+    errors = {error for (error,) in mcrt.rows("SELECT error FROM jobs WHERE status = 'failed'")}
+    assert errors == {f"the worker's mcrt-render is version 0.0.1-other, the plan is for "
+                      f"{version}: install the same build on every worker; the image was not kept"}
+    assert mcrt.scalar("SELECT COUNT(*) FROM results") == 0
+    mcrt.run("run", path, "--no-plots", "--no-html", "--quiet", "--retry")   # the real renderer
+    assert mcrt.scalar("SELECT COUNT(*) FROM jobs WHERE status != 'done'") == 0
+
+
+def test_an_integration_worker_with_another_renderer_version_files_nothing(mcrt, renderer,
+                                                                          tmp_path):
+    other, version = _other_build(renderer, tmp_path)
+    path = mcrt.write_config({"kind": "integrate", "name": "integrals", "claim": "N^-1/2",
+                              "integrands": ["disk"], "samplers": [{"type": "independent"}],
+                              "counts": [16, 64], "seeds": [0], "trials": 2})
+    mismatched = mcrt.run("run", path, renderer=other, check=False)
+    assert mismatched.returncode == 1
+    assert mismatched.stderr.count(f"the worker's mcrt-render is version 0.0.1-other, the plan "
+                                   f"is for {version}") == 2, mismatched.stderr
+    assert mcrt.scalar("SELECT COUNT(*) FROM integration_results") == 0
+    mcrt.run("run", path)   # the real renderer
+    assert mcrt.scalar("SELECT COUNT(*) FROM integration_results") == 2

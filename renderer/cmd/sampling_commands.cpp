@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "mcrt_version.h"
 #include "samplers/discrepancy.h"
 #include "samplers/integrands.h"
 #include "samplers/sampler.h"
@@ -193,7 +194,8 @@ int integrate_command(const std::vector<std::string>& args) {
                                    {"trials", trials},
                                    {"mse", error.mean_squared_error},
                                    {"mse_standard_error", error.standard_error},
-                                   {"mean_estimate", error.mean_estimate}};
+                                   {"mean_estimate", error.mean_estimate},
+                                   {"renderer_version", kRendererVersion}};
     std::cout << result.dump() << "\n";
     return 0;
   });

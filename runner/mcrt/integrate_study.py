@@ -192,8 +192,15 @@ def run_integration_study(store: Store, study: IntegrationStudy, renderer: str,
     for finished, future in enumerate(executor.as_completed(list(futures)), 1):
         point, identity = futures[future]
         code, stdout, stderr, wall_s = future.result()
-        if code == 0:
-            _record(store, point, identity, renderer_version, json.loads(stdout), wall_s)
+        result = json.loads(stdout) if code == 0 else {}
+        if code == 0 and result.get("renderer_version") != renderer_version:
+            # A Dask worker runs its own mcrt-render: its numbers must not be filed under an
+            # identity that promises another version's.
+            failures.append(f"{point.algorithm} N={point.count} seed={point.seed}: the worker's "
+                            f"mcrt-render is version {result.get('renderer_version')}, the plan is "
+                            f"for {renderer_version}: install the same build on every worker")
+        elif code == 0:
+            _record(store, point, identity, renderer_version, result, wall_s)
         else:
             failures.append(f"{point.algorithm} N={point.count} seed={point.seed}: exit {code}: "
                             f"{stderr.strip()[-300:]}")

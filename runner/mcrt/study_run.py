@@ -245,7 +245,7 @@ class StudyRunner:
     def _work(self, plan, job_id, job, reference_bytes, image_path: Path, reference_noise):
         runner_job = {key: value for key, value in job.items() if key != "scene"}
         task = RenderTask(job_id, runner_job, plan.study.scene, reference_bytes,
-                          self.options.renderer, self.options.timeout_s)
+                          self.options.renderer, self.options.timeout_s, plan.renderer_version)
 
         def publish(outcome: RenderOutcome) -> None:
             # The image first, atomically; then the row. A SIGKILL in between costs one rerender.

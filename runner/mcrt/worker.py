@@ -25,6 +25,10 @@ class RenderTask:
     reference_exr: bytes | None
     renderer: str
     timeout_s: float | None
+    # The version the job's identity was planned with (None: not checked). A Dask worker runs
+    # its own mcrt-render; one of another version would file its image under an identity that
+    # promises this version's.
+    renderer_version: str | None = None
 
 
 @dataclass
@@ -35,15 +39,25 @@ class RenderOutcome:
     stderr: str
     exr: bytes | None
     wall_s: float
+    expected_version: str | None = None
+
+    @property
+    def version_mismatch(self) -> bool:
+        return self.expected_version is not None and bool(self.result) and \
+            self.result.get("renderer_version") != self.expected_version
 
     @property
     def succeeded(self) -> bool:
         return self.exit_code == 0 and bool(self.result) and self.result.get("status") == "ok" \
-            and self.exr is not None
+            and self.exr is not None and not self.version_mismatch
 
     def failure_message(self) -> str:
         if self.exit_code is None:
             return f"timed out after {self.wall_s:.1f} s"
+        if self.version_mismatch:
+            return (f"the worker's mcrt-render is version {self.result.get('renderer_version')}, "
+                    f"the plan is for {self.expected_version}: install the same build on every "
+                    f"worker; the image was not kept")
         if self.result and self.result.get("message"):
             where = self.result.get("where")
             return f"{where}: {self.result['message']}" if where else self.result["message"]
@@ -90,7 +104,7 @@ def run_render_task(task: RenderTask) -> RenderOutcome:
         output = folder / "out.exr"
         exr = output.read_bytes() if exit_code == 0 and output.is_file() else None
         return RenderOutcome(task.job_id, exit_code, last_json_line(stdout),
-                             stderr[-STDERR_LIMIT:], exr, wall_s)
+                             stderr[-STDERR_LIMIT:], exr, wall_s, task.renderer_version)
 
 
 def _kill_tree(process: subprocess.Popen) -> None:
