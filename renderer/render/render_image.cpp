@@ -73,10 +73,13 @@ class SampleRun {
     bool found[kPacketSize];
     tracer_.geometry().intersect(camera_origins_, camera_directions_, size, true, hits, found);
     for (int i = 0; i < size; ++i) {
-      const uint32_t shadows_begin = shadows_.size();
-      const glm::dvec3 radiance = tracer_.radiance(camera_samples_[i], Ray{camera_origins_[i], camera_directions_[i]},
-                                                   found[i] ? &hits[i] : nullptr, shadows_, counters_);
-      estimates_.push_back({camera_samples_[i], radiance, shadows_begin, shadows_.size()});
+      // Filled in place: an Estimate built on the stack and copied in stalled on store forwarding.
+      Estimate& e = estimates_.emplace_back();
+      e.sample = camera_samples_[i];
+      e.shadows_begin = shadows_.size();
+      e.unshadowed = tracer_.radiance(camera_samples_[i], Ray{camera_origins_[i], camera_directions_[i]},
+                                      found[i] ? &hits[i] : nullptr, shadows_, counters_);
+      e.shadows_end = shadows_.size();
     }
   }
 
