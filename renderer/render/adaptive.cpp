@@ -10,45 +10,83 @@ namespace {
 // Keeps the relative error finite on black pixels (the same 0.01 as the relative MSE metric).
 constexpr double kRelativeEpsilon = 0.01;
 
-}  // namespace
+// Relative standard deviation per sample, averaged over the channels as variances.
+double relative_deviation(const PixelStats& stats) {
+  double relative = 0.0;
+  for (int c = 0; c < 3; ++c) {
+    // Per-sample variance from the variance of the mean.
+    const double variance = stats.variance_of_mean[c] * double(stats.samples);
+    relative += variance / (stats.mean[c] * stats.mean[c] + kRelativeEpsilon);
+  }
+  return std::sqrt(relative / 3.0);
+}
 
-std::vector<uint32_t> allocate_adaptive_samples(const Film& pilot, uint64_t extra_budget) {
-  const int width = pilot.width(), height = pilot.height();
-  const size_t pixel_count = size_t(width) * height;
-  std::vector<double> priority(pixel_count);
-  for (int y = 0; y < height; ++y) {
-    for (int x = 0; x < width; ++x) {
-      const PixelStats stats = pilot.pixel_stats(x, y);
-      double relative = 0.0;
-      for (int c = 0; c < 3; ++c) {
-        // Per-sample variance from the variance of the mean.
-        const double variance = stats.variance_of_mean[c] * double(stats.samples);
-        relative += variance / (stats.mean[c] * stats.mean[c] + kRelativeEpsilon);
-      }
-      priority[size_t(y) * width + x] = std::sqrt(relative / 3.0);
-    }
-  }
-  const double total = std::accumulate(priority.begin(), priority.end(), 0.0);
-  std::vector<uint32_t> extra(pixel_count, 0);
-  if (!(total > 0.0)) {
-    // Nothing looks noisy: spend the budget uniformly.
-    for (size_t i = 0; i < pixel_count; ++i) extra[i] = uint32_t(extra_budget / pixel_count + (i < extra_budget % pixel_count));
-    return extra;
-  }
-  // Largest-remainder rounding, ties broken by pixel index, so the counts sum to the budget exactly.
-  std::vector<double> remainder(pixel_count);
+// Whole samples summing exactly to `budget` from real-valued shares that sum to it:
+// largest-remainder rounding, ties broken by pixel index.
+std::vector<uint32_t> round_shares(const std::vector<double>& shares, uint64_t budget) {
+  const size_t count = shares.size();
+  std::vector<uint32_t> whole(count);
+  std::vector<double> remainder(count);
   uint64_t assigned = 0;
-  for (size_t i = 0; i < pixel_count; ++i) {
-    const double share = double(extra_budget) * priority[i] / total;
-    extra[i] = uint32_t(std::floor(share));
-    remainder[i] = share - extra[i];
-    assigned += extra[i];
+  for (size_t i = 0; i < count; ++i) {
+    whole[i] = uint32_t(std::floor(shares[i]));
+    remainder[i] = shares[i] - whole[i];
+    assigned += whole[i];
   }
-  std::vector<size_t> order(pixel_count);
+  std::vector<size_t> order(count);
   std::iota(order.begin(), order.end(), 0);
   std::stable_sort(order.begin(), order.end(), [&](size_t a, size_t b) { return remainder[a] > remainder[b]; });
-  for (size_t k = 0; assigned < extra_budget; ++k, ++assigned) ++extra[order[k % pixel_count]];
-  return extra;
+  // The floors sum to at most the budget; rounding in the shares' sum can only add to the gap.
+  for (size_t k = 0; assigned < budget; ++k, ++assigned) ++whole[order[k % count]];
+  return whole;
+}
+
+}  // namespace
+
+std::vector<uint32_t> allocate_adaptive_samples(const Film& film, uint64_t budget, double uniform_share) {
+  const int width = film.width(), height = film.height();
+  const size_t pixel_count = size_t(width) * height;
+  std::vector<double> priority(pixel_count), taken(pixel_count);
+  for (int y = 0; y < height; ++y)
+    for (int x = 0; x < width; ++x) {
+      const PixelStats stats = film.pixel_stats(x, y);
+      priority[size_t(y) * width + x] = relative_deviation(stats);
+      taken[size_t(y) * width + x] = double(stats.samples);
+    }
+  const double priority_sum = std::accumulate(priority.begin(), priority.end(), 0.0);
+  // Nothing looks noisy: spend the whole round evenly.
+  const double even = priority_sum > 0.0 ? uniform_share : 1.0;
+  // Each pixel's shortfall against its total in proportion to its priority after this round.
+  // They sum to at least the budget (the targets sum to what is taken plus the budget), so
+  // scaling them to the budget never overshoots a target.
+  const double after = std::accumulate(taken.begin(), taken.end(), 0.0) + double(budget);
+  std::vector<double> shortfall(pixel_count, 0.0);
+  double shortfall_sum = 0.0;
+  if (even < 1.0) {
+    for (size_t i = 0; i < pixel_count; ++i) {
+      shortfall[i] = std::max(0.0, after * priority[i] / priority_sum - taken[i]);
+      shortfall_sum += shortfall[i];
+    }
+  }
+  const double adaptive_budget = (1.0 - even) * double(budget);
+  std::vector<double> shares(pixel_count);
+  for (size_t i = 0; i < pixel_count; ++i)
+    shares[i] = even * double(budget) / double(pixel_count) +
+                (shortfall_sum > 0.0 ? adaptive_budget * shortfall[i] / shortfall_sum : 0.0);
+  return round_shares(shares, budget);
+}
+
+std::vector<uint64_t> adaptive_round_totals(uint64_t pixels, uint32_t pilot_spp, uint32_t spp, uint32_t rounds) {
+  std::vector<uint64_t> totals;
+  const double growth = double(spp) / double(pilot_spp);
+  uint64_t previous = pixels * pilot_spp;
+  for (uint32_t r = 1; r < rounds; ++r) {
+    const auto total = uint64_t(std::llround(double(pixels * pilot_spp) * std::pow(growth, double(r) / rounds)));
+    previous = std::clamp(total, previous, pixels * spp);
+    totals.push_back(previous);
+  }
+  totals.push_back(pixels * spp);
+  return totals;
 }
 
 }  // namespace mcrt

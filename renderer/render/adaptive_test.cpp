@@ -1,5 +1,5 @@
-// Adaptive sampling: the same total budget as the uniform job, spent where the pilot pass saw
-// the highest relative error, deterministically.
+// Adaptive sampling: the same total budget as the uniform job, spent where the samples so far
+// show the highest relative error, in one or more rounds, deterministically.
 #include <numeric>
 
 #include <gtest/gtest.h>
@@ -44,10 +44,53 @@ TEST(AdaptiveSampling, NoisyPixelsGetMoreSamples) {
     pilot.add_sample(0, 0, glm::dvec3(i % 2 ? 0.0 : 1.0));
     pilot.add_sample(1, 0, glm::dvec3(0.5));
   }
-  const std::vector<uint32_t> extra = allocate_adaptive_samples(pilot, 100);
+  const std::vector<uint32_t> extra = allocate_adaptive_samples(pilot, 100, 0.0);
   EXPECT_EQ(extra[0], 100u);
   EXPECT_EQ(extra[1], 0u);
   EXPECT_EQ(std::accumulate(extra.begin(), extra.end(), 0u), 100u);
+  // Half of the round spread evenly: 25 each, the other 50 to the noisy pixel.
+  const std::vector<uint32_t> defensive = allocate_adaptive_samples(pilot, 100, 0.5);
+  EXPECT_EQ(defensive, (std::vector<uint32_t>{75u, 25u}));
+}
+
+TEST(AdaptiveSampling, APixelAlreadyPastItsTargetGetsNoMore) {
+  // Two pixels as noisy as each other (samples alternating 0 and 1), one with 8 samples, one
+  // with 100: with 20 more the targets are 64 each, so all 20 go to the first.
+  Film film(2, 1);
+  for (int i = 0; i < 8; ++i) film.add_sample(0, 0, glm::dvec3(i % 2));
+  for (int i = 0; i < 100; ++i) film.add_sample(1, 0, glm::dvec3(i % 2));
+  EXPECT_EQ(allocate_adaptive_samples(film, 20, 0.0), (std::vector<uint32_t>{20u, 0u}));
+}
+
+TEST(AdaptiveSampling, RoundsGrowTheTotalGeometricallyToTheBudget) {
+  EXPECT_EQ(adaptive_round_totals(10, 4, 256, 3), (std::vector<uint64_t>{160u, 640u, 2560u}));
+  EXPECT_EQ(adaptive_round_totals(10, 4, 256, 1), (std::vector<uint64_t>{2560u}));
+  EXPECT_EQ(adaptive_round_totals(10, 4, 5, 4), (std::vector<uint64_t>{42u, 45u, 47u, 50u}));
+}
+
+// Three rounds after the pilot, a quarter of each spread evenly.
+nlohmann::json rounds_job() {
+  nlohmann::json job = kCornell;
+  job["adaptive"] = {{"pilot_spp", 8}, {"rounds", 3}, {"uniform_share", 0.25}};
+  return job;
+}
+
+TEST(AdaptiveSampling, RoundsSpendExactlyTheBudgetAndKeepEveryPixelsEvenShare) {
+  const testing::Rendered r = render_job(rounds_job());
+  const Image image = r.film.to_image(true);
+  const int spp = image.channel_index("spp");
+  double total = 0.0, most = 0.0;
+  for (int y = 0; y < 24; ++y)
+    for (int x = 0; x < 24; ++x) {
+      total += image.at(x, y, spp);
+      most = std::max(most, double(image.at(x, y, spp)));
+      // The pilot's 8, then at least the whole part of a quarter of each round's mean: the
+      // rounds take the image from 8 to 12.7, 20.2 and 32 spp, so 1 + 1 + 2 more.
+      EXPECT_GE(image.at(x, y, spp), 12.0);
+    }
+  EXPECT_EQ(total, 32.0 * 24 * 24);
+  EXPECT_EQ(r.counters.camera_paths, 32u * 24 * 24);
+  EXPECT_GT(most, 64.0);
 }
 
 // Not exactly unbiased (adaptive.h says why; results/adaptive measures it at 64x64), but at
@@ -65,6 +108,20 @@ TEST(AdaptiveSampling, AgreesWithUniformWithinNoiseAndIsDeterministic) {
   const Image one_thread = render_job(kCornell, 1).film.to_image(true);
   const Image two_threads = adaptive.film.to_image(true);
   EXPECT_EQ(one_thread.data, two_threads.data);
+}
+
+TEST(AdaptiveSampling, RoundsAgreeWithUniformWithinNoiseAndAreDeterministic) {
+  const testing::Rendered adaptive = render_job(rounds_job(), 2);
+  nlohmann::json uniform_job = kCornell;
+  uniform_job.erase("adaptive");
+  uniform_job["seed"] = 6;
+  const testing::Rendered uniform = render_job(uniform_job, 2);
+  for (int c = 0; c < 3; ++c) {
+    const testing::ImageMean a = image_mean(adaptive.film, c), u = image_mean(uniform.film, c);
+    EXPECT_NEAR(a.mean, u.mean, 4.0 * std::hypot(a.standard_error, u.standard_error)) << "channel " << c;
+  }
+  EXPECT_EQ(render_job(rounds_job(), 1).film.to_image(true).data, adaptive.film.to_image(true).data);
+  EXPECT_EQ(render_job(rounds_job(), 3).film.to_image(true).data, adaptive.film.to_image(true).data);
 }
 
 }  // namespace

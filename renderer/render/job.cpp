@@ -14,6 +14,7 @@ namespace fs = std::filesystem;
 
 constexpr uint32_t kMaxResolution = 16384;
 constexpr uint32_t kMaxSpp = 1u << 20;
+constexpr uint32_t kMaxAdaptiveRounds = 16;  // each round is a pass over the image
 constexpr int kMaxBranching = 64;
 
 std::string hemisphere_name(Hemisphere h) { return h == Hemisphere::cosine ? "cosine" : "uniform"; }
@@ -123,7 +124,10 @@ nlohmann::json canonical_json(const Job& job) {
   j["seed"] = job.seed;
   j["threads"] = job.threads;
   j["sampler"] = job.sampler;
-  j["adaptive"] = job.adaptive ? nlohmann::json{{"pilot_spp", job.adaptive->pilot_spp}} : nlohmann::json();
+  j["adaptive"] = job.adaptive ? nlohmann::json{{"pilot_spp", job.adaptive->pilot_spp},
+                                                {"rounds", job.adaptive->rounds},
+                                                {"uniform_share", job.adaptive->uniform_share}}
+                               : nlohmann::json();
   const IntegratorSettings& s = job.integrator;
   j["integrator"] = {{"max_depth", s.max_depth},
                      {"nee", s.nee},
@@ -168,6 +172,8 @@ Job parse_job(const nlohmann::json& job_json) {
     JsonReader ar(adaptive, "adaptive");
     AdaptiveSettings a;
     a.pilot_spp = static_cast<uint32_t>(ar.integer("pilot_spp", a.pilot_spp, 1, kMaxSpp));
+    a.rounds = static_cast<uint32_t>(ar.integer("rounds", a.rounds, 1, kMaxAdaptiveRounds));
+    a.uniform_share = ar.number("uniform_share", a.uniform_share, 0.0, 1.0);
     ar.finish();
     if (a.pilot_spp >= job.spp)
       throw InputError("adaptive.pilot_spp", "expected fewer than spp (" + std::to_string(job.spp) +

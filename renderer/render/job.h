@@ -37,6 +37,8 @@ inline constexpr int kSafetyCapDepth = 1024;
 
 struct AdaptiveSettings {
   uint32_t pilot_spp = 4;
+  uint32_t rounds = 1;         // allocations after the pilot, each from every sample taken so far
+  double uniform_share = 0.0;  // of each round's samples spread evenly over the pixels
 };
 
 struct OutputSettings {

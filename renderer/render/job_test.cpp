@@ -68,6 +68,10 @@ TEST(ParseJob, RejectsBadInputNamingTheKey) {
   EXPECT_EQ(rejected_at(with("background", {1, -1, 1})), "background[1]");
   EXPECT_EQ(rejected_at(with("output", {{"exr", "no/such/dir/x.exr"}})), "output.exr");
   EXPECT_EQ(rejected_at(with("adaptive", {{"pilot_spp", 16}})), "adaptive.pilot_spp");
+  EXPECT_EQ(rejected_at(with("adaptive", {{"rounds", 0}})), "adaptive.rounds");
+  EXPECT_EQ(rejected_at(with("adaptive", {{"rounds", 17}})), "adaptive.rounds");
+  EXPECT_EQ(rejected_at(with("adaptive", {{"uniform_share", 1.5}})), "adaptive.uniform_share");
+  EXPECT_EQ(rejected_at(with("adaptive", {{"uniform_share", "half"}})), "adaptive.uniform_share");
   EXPECT_EQ(rejected_at(with("sampler", {{"type", "magic"}})), "sampler.type");
   EXPECT_EQ(rejected_at(nlohmann::json::array()), "job");
 }

@@ -123,14 +123,22 @@ Film render_image(const Job& job, const PathTracer& tracer, const Sampler& sampl
                 [&](int, int) { return std::pair<uint32_t, uint32_t>(0, job.spp); });
     return film;
   }
-  const uint32_t pilot = job.adaptive->pilot_spp;
+  const AdaptiveSettings& adaptive = *job.adaptive;
   render_pass(tracer, sampler, camera, threads, film, counters,
-              [&](int, int) { return std::pair<uint32_t, uint32_t>(0, pilot); });
+              [&](int, int) { return std::pair<uint32_t, uint32_t>(0, adaptive.pilot_spp); });
   const uint64_t pixels = uint64_t(job.width) * job.height;
-  const std::vector<uint32_t> extra = allocate_adaptive_samples(film, pixels * (job.spp - pilot));
-  render_pass(tracer, sampler, camera, threads, film, counters, [&](int x, int y) {
-    return std::pair<uint32_t, uint32_t>(pilot, extra[size_t(y) * job.width + x]);
-  });
+  // Each pixel's samples so far: the next round continues its sample indices from there.
+  std::vector<uint32_t> taken(pixels, adaptive.pilot_spp);
+  uint64_t taken_total = pixels * adaptive.pilot_spp;
+  for (const uint64_t total : adaptive_round_totals(pixels, adaptive.pilot_spp, job.spp, adaptive.rounds)) {
+    const std::vector<uint32_t> extra = allocate_adaptive_samples(film, total - taken_total, adaptive.uniform_share);
+    render_pass(tracer, sampler, camera, threads, film, counters, [&](int x, int y) {
+      const size_t i = size_t(y) * job.width + x;
+      return std::pair<uint32_t, uint32_t>(taken[i], extra[i]);
+    });
+    for (size_t i = 0; i < pixels; ++i) taken[i] += extra[i];
+    taken_total = total;
+  }
   return film;
 }
 
