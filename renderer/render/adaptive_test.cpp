@@ -94,10 +94,11 @@ TEST(AdaptiveSampling, RoundsSpendExactlyTheBudgetAndKeepEveryPixelsEvenShare) {
 }
 
 // Not exactly unbiased (adaptive.h says why; results/adaptive measures it at 64x64), but at
-// this size its bias is far inside the noise of a 24x24 image.
-TEST(AdaptiveSampling, AgreesWithUniformWithinNoiseAndIsDeterministic) {
-  const testing::Rendered adaptive = render_job(kCornell, 2);
-  nlohmann::json uniform_job = kCornell;
+// this size its bias is far inside the noise of a 24x24 image. And bit-identical at 1, 2 and 3
+// threads.
+void expect_agrees_with_uniform_and_is_deterministic(const nlohmann::json& adaptive_job) {
+  const testing::Rendered adaptive = render_job(adaptive_job, 2);
+  nlohmann::json uniform_job = adaptive_job;
   uniform_job.erase("adaptive");
   uniform_job["seed"] = 6;
   const testing::Rendered uniform = render_job(uniform_job, 2);
@@ -105,23 +106,17 @@ TEST(AdaptiveSampling, AgreesWithUniformWithinNoiseAndIsDeterministic) {
     const testing::ImageMean a = image_mean(adaptive.film, c), u = image_mean(uniform.film, c);
     EXPECT_NEAR(a.mean, u.mean, 4.0 * std::hypot(a.standard_error, u.standard_error)) << "channel " << c;
   }
-  const Image one_thread = render_job(kCornell, 1).film.to_image(true);
   const Image two_threads = adaptive.film.to_image(true);
-  EXPECT_EQ(one_thread.data, two_threads.data);
+  EXPECT_EQ(render_job(adaptive_job, 1).film.to_image(true).data, two_threads.data);
+  EXPECT_EQ(render_job(adaptive_job, 3).film.to_image(true).data, two_threads.data);
+}
+
+TEST(AdaptiveSampling, AgreesWithUniformWithinNoiseAndIsDeterministic) {
+  expect_agrees_with_uniform_and_is_deterministic(kCornell);
 }
 
 TEST(AdaptiveSampling, RoundsAgreeWithUniformWithinNoiseAndAreDeterministic) {
-  const testing::Rendered adaptive = render_job(rounds_job(), 2);
-  nlohmann::json uniform_job = kCornell;
-  uniform_job.erase("adaptive");
-  uniform_job["seed"] = 6;
-  const testing::Rendered uniform = render_job(uniform_job, 2);
-  for (int c = 0; c < 3; ++c) {
-    const testing::ImageMean a = image_mean(adaptive.film, c), u = image_mean(uniform.film, c);
-    EXPECT_NEAR(a.mean, u.mean, 4.0 * std::hypot(a.standard_error, u.standard_error)) << "channel " << c;
-  }
-  EXPECT_EQ(render_job(rounds_job(), 1).film.to_image(true).data, adaptive.film.to_image(true).data);
-  EXPECT_EQ(render_job(rounds_job(), 3).film.to_image(true).data, adaptive.film.to_image(true).data);
+  expect_agrees_with_uniform_and_is_deterministic(rounds_job());
 }
 
 }  // namespace
