@@ -41,6 +41,21 @@ std::vector<uint32_t> round_shares(const std::vector<double>& shares, uint64_t b
   return whole;
 }
 
+// The mean over each pixel's 3x3 neighbourhood (clipped at the border).
+std::vector<double> smoothed_3x3(const std::vector<double>& values, int width, int height) {
+  std::vector<double> smoothed(values.size());
+  for (int y = 0; y < height; ++y)
+    for (int x = 0; x < width; ++x) {
+      double sum = 0.0;
+      int count = 0;
+      for (int v = std::max(0, y - 1); v <= std::min(height - 1, y + 1); ++v)
+        for (int u = std::max(0, x - 1); u <= std::min(width - 1, x + 1); ++u, ++count)
+          sum += values[size_t(v) * width + u];
+      smoothed[size_t(y) * width + x] = sum / count;
+    }
+  return smoothed;
+}
+
 }  // namespace
 
 std::vector<uint32_t> allocate_adaptive_samples(const Film& film, uint64_t budget, double uniform_share) {
@@ -53,6 +68,9 @@ std::vector<uint32_t> allocate_adaptive_samples(const Film& film, uint64_t budge
       priority[size_t(y) * width + x] = relative_deviation(stats);
       taken[size_t(y) * width + x] = double(stats.samples);
     }
+  // From a few samples a pixel's own estimate is noisy, and when a pixel's own samples alone
+  // decide how many follow them the image darkens (adaptive.h): smoothed, they weigh 1/9.
+  priority = smoothed_3x3(priority, width, height);
   const double priority_sum = std::accumulate(priority.begin(), priority.end(), 0.0);
   // Nothing looks noisy: spend the whole round evenly.
   const double even = priority_sum > 0.0 ? uniform_share : 1.0;

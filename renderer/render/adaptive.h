@@ -1,7 +1,9 @@
 #pragma once
 // Adaptive sampling's budget split. After a uniform pilot pass the rest of the budget is spent
 // in `rounds` passes; before each, every pixel's relative standard deviation per sample,
-// p = sigma / sqrt(mean^2 + eps), is estimated from all its samples so far. Totals n_p in
+// p = sigma / sqrt(mean^2 + eps), is estimated from all its samples so far and averaged over
+// its 3x3 neighbourhood (less noise, and a pixel's own samples weigh only 1/9 in deciding how
+// many follow them: in results/adaptive this cut the bias at 8 spp by 2.5x). Totals n_p in
 // proportion to p minimize the summed relative MSE sum_p sigma_p^2 / (n_p (mean_p^2 + eps)) for
 // a fixed budget (Lagrange multipliers), so a round moves each pixel toward that total: its
 // samples go to the pixels below their target, in proportion to the shortfall. Later rounds

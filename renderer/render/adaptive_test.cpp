@@ -37,20 +37,18 @@ TEST(AdaptiveSampling, SpendsExactlyTheUniformBudget) {
   EXPECT_GT(most, 2.0 * fewest);  // and the rest really is redistributed
 }
 
-TEST(AdaptiveSampling, NoisyPixelsGetMoreSamples) {
-  // A pilot film with two pixels: a noisy one and a noise-free one of the same mean.
-  Film pilot(2, 1);
+TEST(AdaptiveSampling, NoisyPixelsAndTheirNeighboursGetMoreSamples) {
+  // A row of five pixels of the same mean, only the first noisy (samples alternating 0 and 1).
+  // Smoothed over 3x3, the priorities are p/2, p/3, 0, 0, 0; with 100 more the totals would be
+  // 140 * (3/5, 2/5, 0, 0, 0) = 84 and 56, so the shortfalls 76 and 48 share the 100.
+  Film pilot(5, 1);
   for (int i = 0; i < 8; ++i) {
     pilot.add_sample(0, 0, glm::dvec3(i % 2 ? 0.0 : 1.0));
-    pilot.add_sample(1, 0, glm::dvec3(0.5));
+    for (int x = 1; x < 5; ++x) pilot.add_sample(x, 0, glm::dvec3(0.5));
   }
-  const std::vector<uint32_t> extra = allocate_adaptive_samples(pilot, 100, 0.0);
-  EXPECT_EQ(extra[0], 100u);
-  EXPECT_EQ(extra[1], 0u);
-  EXPECT_EQ(std::accumulate(extra.begin(), extra.end(), 0u), 100u);
-  // Half of the round spread evenly: 25 each, the other 50 to the noisy pixel.
-  const std::vector<uint32_t> defensive = allocate_adaptive_samples(pilot, 100, 0.5);
-  EXPECT_EQ(defensive, (std::vector<uint32_t>{75u, 25u}));
+  EXPECT_EQ(allocate_adaptive_samples(pilot, 100, 0.0), (std::vector<uint32_t>{61u, 39u, 0u, 0u, 0u}));
+  // Half of the round spread evenly, 10 each; the other 50 as 76 : 48.
+  EXPECT_EQ(allocate_adaptive_samples(pilot, 100, 0.5), (std::vector<uint32_t>{41u, 29u, 10u, 10u, 10u}));
 }
 
 TEST(AdaptiveSampling, APixelAlreadyPastItsTargetGetsNoMore) {
