@@ -9,6 +9,8 @@
 #include <iostream>
 #include <thread>
 
+#include <sched.h>
+
 #include "cmd/result_line.h"
 #include "render/job.h"
 #include "render/renderer.h"
@@ -74,6 +76,32 @@ double seconds_of(Work&& work) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }
 
+// The CPU the 1-thread measurements run on: the last one this process may use, which on a VM
+// is usually not the one taking the interrupts. -1 when the mask cannot be read.
+int one_thread_cpu() {
+  cpu_set_t mask;
+  if (sched_getaffinity(0, sizeof(mask), &mask) != 0) return -1;
+  for (int cpu = CPU_SETSIZE - 1; cpu >= 0; --cpu)
+    if (CPU_ISSET(cpu, &mask)) return cpu;
+  return -1;
+}
+
+// Runs `work` with the calling thread, and the threads it starts (they inherit the mask), on
+// `cpu` alone, then restores the mask. The two vCPUs of a shared machine can differ by 10-15 %,
+// so a 1-thread render and its bare replay that land on different ones skew their ratio.
+template <typename Work>
+void pinned_to(int cpu, Work&& work) {
+  cpu_set_t saved, one;
+  const bool pin = cpu >= 0 && sched_getaffinity(0, sizeof(saved), &saved) == 0;
+  if (pin) {
+    CPU_ZERO(&one);
+    CPU_SET(cpu, &one);
+    sched_setaffinity(0, sizeof(one), &one);
+  }
+  work();
+  if (pin) sched_setaffinity(0, sizeof(saved), &saved);
+}
+
 // `rays` through bare Embree on `threads` threads, each taking an equal slice.
 void replay_on_threads(const EmbreeScene& geometry, const std::vector<RecordedRay>& rays, unsigned threads,
                        bool packets) {
@@ -108,16 +136,18 @@ void bench_scene(const std::string& scene_path, const BenchOptions& options) {
   for (unsigned threads : {1u, 2u}) {
     std::vector<double> render_times, replay_times, packet_replay_times, fractions;
     RenderCounters counters;
-    for (int r = 0; r < options.repeats; ++r) {
-      counters = RenderCounters{};
-      render_times.push_back(seconds_of([&] { renderer.render(threads, counters); }));
-      // Bare Embree on the same rays, split over the same number of threads: one ray per call
-      // (the baseline), then in packets for context.
-      replay_times.push_back(seconds_of([&] { replay_on_threads(renderer.geometry(), rays, threads, false); }));
-      packet_replay_times.push_back(seconds_of([&] { replay_on_threads(renderer.geometry(), rays, threads, true); }));
-      // Paired within a repeat, so that load on the shared machine drifting between repeats cancels.
-      fractions.push_back((counters.rays() / render_times.back()) / (rays.size() / replay_times.back()));
-    }
+    pinned_to(threads == 1 ? one_thread_cpu() : -1, [&] {
+      for (int r = 0; r < options.repeats; ++r) {
+        counters = RenderCounters{};
+        render_times.push_back(seconds_of([&] { renderer.render(threads, counters); }));
+        // Bare Embree on the same rays, split over the same number of threads: one ray per call
+        // (the baseline), then in packets for context.
+        replay_times.push_back(seconds_of([&] { replay_on_threads(renderer.geometry(), rays, threads, false); }));
+        packet_replay_times.push_back(seconds_of([&] { replay_on_threads(renderer.geometry(), rays, threads, true); }));
+        // Paired within a repeat, so that load on the shared machine drifting between repeats cancels.
+        fractions.push_back((counters.rays() / render_times.back()) / (rays.size() / replay_times.back()));
+      }
+    });
     const double render_s = median(render_times);
     // What any renderer tracing this ray mix with this Embree could reach if shading were free:
     // the faster bare replay's rays/s over the mix's rays per camera path.
@@ -137,8 +167,8 @@ void bench_scene(const std::string& scene_path, const BenchOptions& options) {
 int bench_command(const std::vector<std::string>& args) {
   return run_reporting_errors([&] {
     const BenchOptions options = parse_options(args);
-    std::printf("mcrt-render bench: median of %d runs, %u hardware threads\n", options.repeats,
-                std::thread::hardware_concurrency());
+    std::printf("mcrt-render bench: median of %d runs, %u hardware threads, 1-thread runs on CPU %d\n",
+                options.repeats, std::thread::hardware_concurrency(), one_thread_cpu());
     for (const std::string& scene : options.scenes) bench_scene(scene, options);
     return 0;
   });
