@@ -24,6 +24,7 @@ from .measurements import Measurements, Point, slope_range_errors, with_fits
 from .report import Report, ReportRow
 from .store import Store
 from .verdict import expectation_errors
+from .worker import version_mismatch_message
 
 KIND = "integrate"
 KEYS = {"kind", "name", "claim", "integrands", "samplers", "counts", "trials", "seeds",
@@ -196,9 +197,9 @@ def run_integration_study(store: Store, study: IntegrationStudy, renderer: str,
         if code == 0 and result.get("renderer_version") != renderer_version:
             # A Dask worker runs its own mcrt-render: its numbers must not be filed under an
             # identity that promises another version's.
-            failures.append(f"{point.algorithm} N={point.count} seed={point.seed}: the worker's "
-                            f"mcrt-render is version {result.get('renderer_version')}, the plan is "
-                            f"for {renderer_version}: install the same build on every worker")
+            failures.append(f"{point.algorithm} N={point.count} seed={point.seed}: "
+                            + version_mismatch_message(result.get("renderer_version"),
+                                                       renderer_version))
         elif code == 0:
             _record(store, point, identity, renderer_version, result, wall_s)
         else:

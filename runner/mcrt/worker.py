@@ -17,6 +17,12 @@ from .scene_bundle import SceneBundle
 STDERR_LIMIT = 16384   # bytes of stderr kept per job: the end, where the error is
 
 
+def version_mismatch_message(found: str | None, planned: str) -> str:
+    """Why a result from another mcrt-render build is not filed (render and integrate alike)."""
+    return (f"the worker's mcrt-render is version {found}, the plan is for {planned}: install "
+            f"the same build on every worker")
+
+
 @dataclass
 class RenderTask:
     job_id: int
@@ -55,9 +61,8 @@ class RenderOutcome:
         if self.exit_code is None:
             return f"timed out after {self.wall_s:.1f} s"
         if self.version_mismatch:
-            return (f"the worker's mcrt-render is version {self.result.get('renderer_version')}, "
-                    f"the plan is for {self.expected_version}: install the same build on every "
-                    f"worker; the image was not kept")
+            return (version_mismatch_message(self.result.get("renderer_version"),
+                                             self.expected_version) + "; the image was not kept")
         if self.result and self.result.get("message"):
             where = self.result.get("where")
             return f"{where}: {self.result['message']}" if where else self.result["message"]
