@@ -127,7 +127,7 @@ def command_plan(args):
 
 def command_run(args):
     from .executors import make_executor
-    from .report import FORMATS, build_report
+    from .report import FORMATS, build_report, format_verdict
     from .study_run import RunOptions, StudyRunner, write_plan
 
     if is_integration_config(args.config):
@@ -148,6 +148,7 @@ def command_run(args):
     print(FORMATS["md"](report))
     with report_files_unwritable(args.db, ResultsFolder(args.db).root):
         _write_run_outputs(args, store, report)
+    print(format_verdict(report), end="")
     counts = store.study_status_counts(plan.study.name)
     return 0 if set(counts) == {"done"} else 1
 
@@ -159,7 +160,7 @@ def _write_run_outputs(args, store, report) -> None:
         from .plot import plot_study
 
         folder = ResultsFolder(args.db).inside("plots", report.study)
-        plot_paths = plot_study(store, report, folder)
+        plot_paths = plot_study(store, report.measurements, folder)
         for path in plot_paths:
             print(f"plot: {path}")
     if not args.no_html:
@@ -177,7 +178,7 @@ def command_report(args):
         _fail("STUDY", [f"no study named {args.study!r} in {args.db}"])
     report = build_report(store, args.study)
     if not args.html:
-        sys.stdout.write(FORMATS[args.format](report))
+        sys.stdout.write(FORMATS[args.format](report, per_seed=args.per_seed))
         return
     from .html_report import write_html_report
     from .plot import plot_study
@@ -186,18 +187,19 @@ def command_report(args):
     folder = Path(args.output) if args.output else ResultsFolder(args.db).inside("html", args.study)
     with report_files_unwritable(args.db, folder):
         print(write_html_report(store, report, folder / "index.html",
-                                plot_study(store, report, folder), all_seeds=args.all_seeds))
+                                plot_study(store, report.measurements, folder),
+                                all_seeds=args.all_seeds))
 
 
 def command_plot(args):
+    from .measurements import study_measurements
     from .plot import plot_study
-    from .report import build_report
 
     store = _open_store(args, read_only=True)
     if store.study_id(args.study) is None:
         _fail("STUDY", [f"no study named {args.study!r} in {args.db}"])
     with report_files_unwritable(args.db, Path(args.output)):
-        for path in plot_study(store, build_report(store, args.study), Path(args.output)):
+        for path in plot_study(store, study_measurements(store, args.study), Path(args.output)):
             print(path)
 
 
@@ -246,6 +248,7 @@ def _parser():
     report = with_db(commands.add_parser("report", help="the study's table from the store"))
     report.add_argument("study")
     report.add_argument("--format", choices=["md", "csv", "json"], default="md")
+    report.add_argument("--per-seed", action="store_true", help="one row per finished job")
     report.add_argument("--html", action="store_true",
                         help="write the self-contained study page (docs/html-report.md)")
     report.add_argument("-o", "--output", help="folder for --html (default "

@@ -14,14 +14,23 @@ import json
 import math
 import re
 import zlib
-from dataclasses import asdict, is_dataclass
 from pathlib import Path
 
 import numpy as np
 
 from . import exr
 from .paths import publish_bytes
-from .report import Report, ReportRow, Slope, _number
+from .report import (
+    Report,
+    Table,
+    bias_table,
+    comparison_table,
+    equal_time_table,
+    expectation_table,
+    job_notes,
+    shown,
+    slope_table,
+)
 from .store import Store
 
 ASSETS = Path(__file__).with_name("html_assets")
@@ -75,58 +84,42 @@ def _viewer_images(store: Store, study: str, all_seeds: bool) -> tuple[list[dict
     return images, missing
 
 
-def _cell(value, digits: int = 4) -> str:
-    """A table cell whose data-value sorts numerically (blank for NaN, last in either order)."""
+def _cell(value, digits: int | None) -> str:
+    """A table cell; a number's data-value sorts numerically (blank for NaN, last in either
+    order)."""
     if isinstance(value, str):
         return f"<td>{html.escape(value)}</td>"
     if value is None or math.isnan(value):
         sortable = ""
     else:
         sortable = {math.inf: "Infinity", -math.inf: "-Infinity"}.get(value, value)
-    shown = value if isinstance(value, int) else _number(value, digits)
-    return f'<td class="number" data-value="{sortable}">{shown}</td>'
+    return f'<td class="number" data-value="{sortable}">{html.escape(shown(value, digits))}</td>'
 
 
-def _table(table_id: str, header: list[str], rows: list[list[str]]) -> str:
-    head = "".join(f'<th scope="col" tabindex="0">{html.escape(name)}</th>' for name in header)
-    body = "\n".join(f"<tr>{''.join(cells)}</tr>" for cells in rows)
-    return (f'<table id="{table_id}" class="sortable"><thead><tr>{head}</tr></thead>'
+def _table(table: Table | None) -> str:
+    """report.py's table as a sortable HTML table, its note above it."""
+    if table is None:
+        return ""
+    head = "".join(f'<th scope="col" tabindex="0">{html.escape(c.heading)}</th>'
+                   for c in table.columns)
+    body = "\n".join("<tr>" + "".join(_cell(value, column.digits) for value, column in
+                                       zip(row, table.columns, strict=True)) + "</tr>"
+                     for row in table.rows)
+    return (f'<p class="hint">{html.escape(table.note)}</p>'
+            f'<table id="{table.id}" class="sortable"><thead><tr>{head}</tr></thead>'
             f"<tbody>\n{body}\n</tbody></table>")
 
 
-def _comparison_table(rows: list[ReportRow]) -> str:
-    header = ["algorithm", "spp", "seeds", "RMSE", "± s.e.", "corrected RMSE", "render s",
-              "efficiency 1/(MSE·s)"]
-    return _table("comparison", header, [
-        [_cell(r.algorithm), _cell(r.spp), _cell(r.seeds), _cell(r.rmse_mean),
-         _cell(r.rmse_standard_error, 2), _cell(r.corrected_rmse), _cell(r.render_s_mean, 3),
-         _cell(r.efficiency, 3)] for r in rows])
-
-
-def _slope_table(slopes: list[Slope]) -> str:
-    return _table("slopes", ["algorithm", "RMSE ∝ spp^slope", "± s.e.", "points"], [
-        [_cell(s.algorithm), _cell(s.slope, 3), _cell(s.standard_error, 2), _cell(s.points)]
-        for s in slopes])
+def _section(table: Table | None) -> str:
+    return f"<h3>{html.escape(table.title)}</h3>{_table(table)}" if table else ""
 
 
 def _verdict(report: Report) -> str:
-    """The report's verdict section if it has one (runner/mcrt/verdict.py), shown as recorded."""
-    verdict = getattr(report, "verdict", None)
-    if not verdict:
-        return '<p class="verdict none">no verdict recorded</p>'
-    return f'<div class="verdict">{_nested_html(verdict)}</div>'
-
-
-def _nested_html(value) -> str:
-    """Dataclasses, dicts and lists as nested definition lists and lists; the rest as text."""
-    if is_dataclass(value):
-        value = asdict(value)
-    if isinstance(value, dict):
-        return "<dl>" + "".join(f"<dt>{html.escape(str(key))}</dt><dd>{_nested_html(item)}</dd>"
-                                for key, item in value.items()) + "</dl>"
-    if isinstance(value, list):
-        return "<ul>" + "".join(f"<li>{_nested_html(item)}</li>" for item in value) + "</ul>"
-    return html.escape(str(value))
+    """The verdict and every expectation's grade and numbers (runner/mcrt/verdict.py)."""
+    if not report.verdict:
+        return '<p class="verdict none">no verdict: the config has no expectations</p>'
+    return (f'<p class="verdict">Verdict: <strong>{html.escape(report.verdict)}</strong></p>'
+            + _table(expectation_table(report)))
 
 
 def _plot_figures(plot_paths: list[Path]) -> str:
@@ -145,22 +138,22 @@ def _script_json(value) -> str:
 
 def build_html_page(store: Store, report: Report, plot_paths: list[Path],
                     all_seeds: bool = False) -> str:
-    [config] = store.query("SELECT config_json FROM studies WHERE name = ?", (report.study,))
-    images, missing = _viewer_images(store, report.study, all_seeds)
-    counts = ", ".join(f"{n} {status}" for status, n in sorted(report.status_counts.items()))
-    notes = ([f"failed: {f['algorithm']} spp={f['spp']} seed={f['seed']} exit={f['exit_code']}: "
-              f"{f['error']}" for f in report.failures]
-             + [f"warning: {warning}" for warning in report.warnings]
-             + [f"image missing: {entry}" for entry in missing])
+    m = report.measurements
+    [config] = store.query("SELECT config_json FROM studies WHERE name = ?", (m.study,))
+    images, missing = _viewer_images(store, m.study, all_seeds)
+    counts, *notes = job_notes(m)
+    notes += [f"image missing: {entry}" for entry in missing]
     parts = {
-        "title": html.escape(f"mcrt study {report.study}"),
-        "study": html.escape(report.study),
-        "claim": html.escape(report.claim),
+        "title": html.escape(f"mcrt study {m.study}"),
+        "study": html.escape(m.study),
+        "claim": html.escape(m.claim),
         "verdict": _verdict(report),
         "config": html.escape(json.dumps(json.loads(config["config_json"]), indent=2)),
-        "comparison": _comparison_table(report.rows),
-        "slopes": _slope_table(report.slopes),
-        "counts": html.escape(counts or "none"),
+        "comparison": _table(comparison_table(m)),
+        "slopes": _table(slope_table(m)),
+        "equal_time": _section(equal_time_table(m)),
+        "bias": _section(bias_table(report)),
+        "counts": html.escape(counts),
         "notes": "".join(f"<li>{html.escape(note)}</li>" for note in notes),
         "plots": _plot_figures(plot_paths),
         "style": (ASSETS / "page.css").read_text(),

@@ -9,7 +9,6 @@ a rerun skips what is done, and two studies sharing points share rows."""
 
 import json
 import math
-import statistics
 import subprocess
 import sys
 import time
@@ -20,8 +19,7 @@ from pathlib import Path
 from .canonical import digest
 from .config import NAME_PATTERN
 from .jobs import describe_value
-from .measurements import Measurements, Point, slope_range_errors, with_fits
-from .report import Report, ReportRow
+from .measurements import Measurements, SeedResult, aggregate, slope_range_errors
 from .store import Store
 from .verdict import expectation_errors
 from .worker import version_mismatch_message
@@ -213,7 +211,7 @@ def run_integration_study(store: Store, study: IntegrationStudy, renderer: str,
 def _stored_rows(store: Store, study: IntegrationStudy, renderer_version: str) -> dict:
     wanted = {p.identity(renderer_version): p for p in study.points}
     rows = defaultdict(list)
-    for row in store.query("SELECT identity, mse, wall_s, trials FROM integration_results "
+    for row in store.query("SELECT identity, seed, mse, wall_s, trials FROM integration_results "
                            "WHERE renderer_version = ?", (renderer_version,)):
         point = wanted.get(row["identity"])
         if point:
@@ -223,26 +221,21 @@ def _stored_rows(store: Store, study: IntegrationStudy, renderer_version: str) -
 
 def integration_measurements(store: Store, study: IntegrationStudy,
                              renderer_version: str) -> Measurements:
-    """Per algorithm and N: RMSE per seed = sqrt(MSE over its trials), mean and standard error
-    over seeds; the fitted RMSE is sqrt(mean MSE) over all trials (there is no reference noise:
-    the exact value is known). Time is per estimate (wall time / trials)."""
-    points = []
-    for (algorithm, count), rows in sorted(_stored_rows(store, study, renderer_version).items()):
-        rmse = [math.sqrt(row["mse"]) for row in rows]
-        mse = statistics.fmean(row["mse"] for row in rows)
-        seconds = statistics.fmean(row["wall_s"] / row["trials"] for row in rows)
-        points.append(Point(
-            algorithm, count, len(rows), statistics.fmean(rmse),
-            statistics.stdev(rmse) / math.sqrt(len(rmse)) if len(rmse) > 1 else math.nan,
-            math.sqrt(mse), math.nan, math.nan, math.nan, seconds,
-            1.0 / (mse * seconds) if mse > 0 else math.inf))
-    return with_fits(Measurements(study.name, points), study.slope_range)
+    """Per run (one algorithm, N and seed): RMSE = sqrt(MSE over its trials) against the exact
+    value (no reference noise, so nothing to correct), time per estimate (wall / trials);
+    measurements.aggregate does the rest, as for renders."""
+    results = [SeedResult(algorithm, {}, count, row["seed"],
+                          {"rmse": math.sqrt(row["mse"])},
+                          row["wall_s"] / row["trials"])
+               for (algorithm, count), rows in sorted(_stored_rows(store, study,
+                                                                   renderer_version).items())
+               for row in rows]
+    return aggregate(study.name, study.claim, results, slope_range=study.slope_range)
 
 
-def as_report(measurements: Measurements, study: IntegrationStudy, integrand: str) -> Report:
-    """One integrand's points as a report.Report, for report.py's formats and plot.py's plots."""
-    rows = [ReportRow(p.algorithm, p.spp, p.seeds, p.rmse, p.rmse_standard_error,
-                      p.corrected_rmse, p.render_s, p.efficiency)
-            for p in measurements.points if p.algorithm.split(" ", 1)[0] == integrand]
-    return Report(f"{study.name}-{integrand}", f"{study.claim} ({integrand})", rows, [], {}, [],
-                  [])
+def for_integrand(measurements: Measurements, study: IntegrationStudy,
+                  integrand: str) -> Measurements:
+    """One integrand's algorithms, for its own convergence plot."""
+    return measurements.restricted(
+        [a for a in measurements.algorithms if a.split(" ", 1)[0] == integrand],
+        f"{study.name}-{integrand}", f"{study.claim} ({integrand})")

@@ -1,43 +1,124 @@
-"""What a study measured, in the one shape verdicts and write-ups read: per algorithm and sample
-count a `Point` (means over seeds), per algorithm the fitted convergence slope and the fitted
-RMSE-vs-time line used for equal-time comparisons. Render studies fill it from report.py's
-table plus the signed bias and relative MSE of each job; integration studies
-(integrate_study.py) from their own rows."""
+"""The one measurement model of a study (docs/studies.md, "How the numbers are computed"): its
+per-seed results, aggregated per algorithm and sample count into means and standard errors
+over seeds of every metric, render time, efficiency and the signed bias of the image level;
+per algorithm and metric the convergence slope, fitted per seed and summarized over seeds; and
+the RMSE-vs-time lines of equal-time comparisons. Verdicts (verdict.py) and every output
+(report.py, plot.py, html_report.py, study_report.py) read this and nothing else. Render studies
+fill it from the store (`study_measurements`); integration studies hand `aggregate` their own
+per-seed results."""
 
+import json
 import math
+import re
 import statistics
 from collections import defaultdict
 from dataclasses import dataclass, field
 
-from .report import build_report, fit_log_log_slope
+import numpy as np
+from scipy import stats
+
+from . import exr
+from .canonical import get_path
 from .store import Store
 
+# Per-seed metrics a study may have, each lower-is-better; a study shows those its results hold.
+METRICS = {
+    "rmse": "whole-image RMSE against the reference (HDR, linear)",
+    "corrected_rmse": "sqrt(max(0, RMSE² − the reference's own per-pixel variance))",
+    "rmse_masked": "RMSE over the pixels whose reference does not see an emitter",
+    "rmse_display": "RMSE of the sRGB-encoded image clamped to [0, 1]",
+    "rel_mse": "relative MSE, mean of (render − reference)² / (reference² + 0.01)",
+    "mae": "mean absolute error",
+}
+DEFAULT_METRIC = "rmse"
+# A metric's form with the reference's noise removed, used for fits when the study has it.
+NOISE_CORRECTED = {"rmse": "corrected_rmse"}
+# The reference's noise is "well below" a measured MSE when it is under this fraction of it.
+REFERENCE_NOISE_FRACTION = 0.1
 # Equal-time comparisons read each algorithm's fitted line at this many log-spaced times.
 EQUAL_TIME_POINTS = 5
 
 
+@dataclass(frozen=True)
+class Reference:
+    path: str
+    noise_variance: float   # v: the reference's own per-pixel variance (from its chunks)
+    pixels: int
+    image_mean: float       # the reference's mean over pixels and channels (NaN: unreadable)
+
+    @property
+    def level_variance(self) -> float:
+        """The variance of the reference's mean level, about v / pixels (pixels independent;
+        the three channels of a pixel counted as one, the conservative choice since they are
+        correlated)."""
+        return self.noise_variance / self.pixels
+
+
 @dataclass
-class Point:
+class SeedResult:
+    """One job: one algorithm at one spp (N points for integrals) and one seed."""
     algorithm: str
-    spp: int                   # samples per pixel, or N points for an integration study
+    axes: dict[str, str]    # the algorithm label's parts: key path -> value text
+    spp: int
+    seed: int
+    metrics: dict[str, float]
+    render_s: float         # one job's time (renderer's render_s; per estimate for integrals)
+    mean_error: float = math.nan     # render − reference, mean over pixels and channels
+    reference: Reference | None = None
+
+
+@dataclass
+class Estimate:
+    mean: float
+    standard_error: float   # of the mean, over seeds; NaN with one seed
+
+
+@dataclass
+class Bias:
+    mean_error: float
+    standard_error: float   # the seeds' spread and the reference's own level noise together
+    image_mean: float
+
+    @property
+    def percent_of_image(self) -> float:
+        return 100.0 * self.mean_error / self.image_mean
+
+
+@dataclass
+class Cell:
+    """One algorithm at one spp, over its seeds."""
+    algorithm: str
+    axes: dict[str, str]
+    spp: int
     seeds: int
-    rmse: float                # mean over seeds
-    rmse_standard_error: float
-    corrected_rmse: float      # reference noise removed (render studies); = rmse otherwise
-    rel_mse: float
-    mean_error: float          # signed bias of the image level, mean over seeds (NaN: none)
-    mean_error_standard_error: float   # over seeds, with the reference's own level noise
-    render_s: float            # mean time of one job
-    efficiency: float          # 1 / (MSE x time)
+    metrics: dict[str, Estimate]
+    render_s: float
+    efficiency: float       # 1 / (mean squared ranking metric x mean time), Veach's efficiency
+    bias: Bias | None       # None without per-seed mean errors
+
+    def value(self, metric: str) -> float:
+        """A metric's mean over seeds, or render_s / efficiency, by name."""
+        if metric in self.metrics:
+            return self.metrics[metric].mean
+        return {"render_s": self.render_s, "efficiency": self.efficiency}[metric]
+
+
+@dataclass
+class Slope:
+    """log metric = a + slope log spp, fitted per seed; mean and standard error over seeds."""
+    algorithm: str
+    metric: str
+    slope: float
+    standard_error: float   # NaN with one seed
+    seeds: int
+    spp_range: tuple[int, int]
 
 
 @dataclass
 class Line:
-    """log y = intercept + slope log x, fitted by least squares over an algorithm's points."""
+    """log y = intercept + slope log x, least squares over an algorithm's cells."""
     slope: float
-    standard_error: float      # NaN below three points
     intercept: float
-    points: int
     x_range: tuple[float, float]
 
     def at(self, x: float) -> float:
@@ -47,26 +128,47 @@ class Line:
 @dataclass
 class Measurements:
     study: str
-    points: list[Point]
-    slopes: dict[str, Line] = field(default_factory=dict)       # corrected RMSE vs spp
-    time_lines: dict[str, Line] = field(default_factory=dict)   # corrected RMSE vs time
+    claim: str
+    metric: str                               # the one ranking and expectations use
+    axis_keys: list[str]                      # the parts of the algorithm labels, in order
+    seed_results: list[SeedResult]
+    cells: list[Cell]
+    slopes: dict[tuple[str, str], Slope]      # (algorithm, metric) ->
+    time_lines: dict[tuple[str, str], Line]   # (algorithm, metric) -> metric vs render time
+    status_counts: dict[str, int] = field(default_factory=dict)
+    failures: list[dict] = field(default_factory=list)
+    warnings: list[str] = field(default_factory=list)
 
     @property
     def algorithms(self) -> list[str]:
-        return sorted({point.algorithm for point in self.points})
+        return sorted({cell.algorithm for cell in self.cells})
 
-    def series(self, algorithm: str) -> list[Point]:
-        return sorted((p for p in self.points if p.algorithm == algorithm), key=lambda p: p.spp)
+    @property
+    def metric_names(self) -> list[str]:
+        """The metrics present, in METRICS order."""
+        present = {name for cell in self.cells for name in cell.metrics}
+        return [name for name in METRICS if name in present]
 
+    @property
+    def fit_metric(self) -> str:
+        """The ranking metric's noise-corrected form when measured: what slopes and equal-time
+        lines of the verdict are fitted on."""
+        corrected = NOISE_CORRECTED.get(self.metric)
+        return corrected if corrected in self.metric_names else self.metric
 
-def fit_line(xs: list[float], ys: list[float]) -> Line | None:
-    pairs = [(x, y) for x, y in zip(xs, ys, strict=True) if x > 0 and y > 0]
-    if len({x for x, _ in pairs}) < 2:
-        return None
-    x, y = zip(*pairs, strict=True)
-    slope, error = fit_log_log_slope(x, y)
-    intercept = statistics.fmean(map(math.log, y)) - slope * statistics.fmean(map(math.log, x))
-    return Line(slope, error, intercept, len(pairs), (min(x), max(x)))
+    def series(self, algorithm: str) -> list[Cell]:
+        return sorted((c for c in self.cells if c.algorithm == algorithm), key=lambda c: c.spp)
+
+    def restricted(self, algorithms: list[str], study: str, claim: str) -> "Measurements":
+        """The same measurements for some algorithms only (one integrand of an integration
+        study), under another name."""
+        keep = set(algorithms)
+        return Measurements(
+            study, claim, self.metric, self.axis_keys,
+            [r for r in self.seed_results if r.algorithm in keep],
+            [c for c in self.cells if c.algorithm in keep],
+            {k: v for k, v in self.slopes.items() if k[0] in keep},
+            {k: v for k, v in self.time_lines.items() if k[0] in keep})
 
 
 def slope_range_errors(slope_range) -> list[str]:
@@ -78,19 +180,106 @@ def slope_range_errors(slope_range) -> list[str]:
     return [f"slope_range: expected [lowest N, highest N], integers, got {slope_range!r}"]
 
 
-def with_fits(measurements: Measurements, slope_range: tuple[int, int] | None = None
-              ) -> Measurements:
-    """Fills slopes (over the spp in slope_range, all when None) and time lines."""
+def ranking_metric(config: dict) -> str:
+    """The metric a study ranks and judges by: the config's `metric`, else whole-image RMSE."""
+    return config.get("metric") or DEFAULT_METRIC
+
+
+def standard_error(values: list[float]) -> float:
+    return statistics.stdev(values) / math.sqrt(len(values)) if len(values) > 1 else math.nan
+
+
+def log_log_fit(xs, ys) -> tuple[float, float] | None:
+    """(slope, intercept) of least squares log y on log x over the positive pairs; None below
+    two distinct x."""
+    pairs = [(x, y) for x, y in zip(xs, ys, strict=True) if x > 0 and y > 0]
+    if len({x for x, _ in pairs}) < 2:
+        return None
+    x, y = np.log(np.array(pairs, dtype=float)).T
+    fit = stats.linregress(x, y)
+    return float(fit.slope), float(fit.intercept)
+
+
+def _bias(members: list[SeedResult]) -> Bias | None:
+    """Mean of the seeds' level errors, and its standard error: the spread over seeds plus the
+    reference's own level noise, which every job shares (each is compared with the same
+    reference), so it does not average out over seeds."""
+    errors = [r.mean_error for r in members if math.isfinite(r.mean_error)]
+    reference = members[0].reference
+    if len(errors) < 2 or reference is None:
+        return None
+    seed_variance = statistics.variance(errors) / len(errors)
+    return Bias(statistics.fmean(errors), math.sqrt(seed_variance + reference.level_variance),
+                reference.image_mean)
+
+
+def _cell(members: list[SeedResult], metric: str) -> Cell:
+    first = members[0]
+    names = [name for name in METRICS if all(
+        r.metrics.get(name) is not None for r in members)]
+    metrics = {}
+    for name in names:
+        values = [r.metrics[name] for r in members]
+        metrics[name] = Estimate(statistics.fmean(values), standard_error(values))
+    time_s = statistics.fmean(r.render_s for r in members)
+    squared = statistics.fmean(r.metrics[metric] ** 2 for r in members) if metric in metrics \
+        else math.nan
+    efficiency = 1.0 / (squared * time_s) if squared > 0 and time_s > 0 else math.inf
+    return Cell(first.algorithm, first.axes, first.spp, len(members), metrics, time_s,
+                efficiency, _bias(members))
+
+
+def _per_seed_slopes(results: list[SeedResult], metric: str,
+                     slope_range: tuple[int, int] | None) -> Slope | None:
+    """One fit per seed over its spp (a seed's samples are nested across spp, so its errors at
+    different spp are correlated; seeds are independent of each other), summarized by the mean
+    and standard error over seeds."""
     low, high = slope_range or (0, math.inf)
+    by_seed = defaultdict(list)
+    for r in results:
+        if low <= r.spp <= high and r.metrics.get(metric) is not None:
+            by_seed[r.seed].append(r)
+    slopes, spps = [], set()
+    for members in by_seed.values():
+        fit = log_log_fit([r.spp for r in members], [r.metrics[metric] for r in members])
+        if fit:
+            slopes.append(fit[0])
+            spps.update(r.spp for r in members)
+    if not slopes:
+        return None
+    return Slope(results[0].algorithm, metric, statistics.fmean(slopes), standard_error(slopes),
+                 len(slopes), (min(spps), max(spps)))
+
+
+def time_line(cells: list[Cell], metric: str) -> Line | None:
+    """The metric's mean over seeds against mean render time, fitted in log-log over cells."""
+    cells = [c for c in cells if metric in c.metrics]
+    fit = log_log_fit([c.render_s for c in cells], [c.metrics[metric].mean for c in cells])
+    if fit is None:
+        return None
+    times = [c.render_s for c in cells]
+    return Line(fit[0], fit[1], (min(times), max(times)))
+
+
+def aggregate(study: str, claim: str, seed_results: list[SeedResult], metric: str = DEFAULT_METRIC,
+              slope_range: tuple[int, int] | None = None, axis_keys: list[str] | None = None
+              ) -> Measurements:
+    """Per-seed results -> the study's cells, slopes and time lines."""
+    groups = defaultdict(list)
+    for result in seed_results:
+        groups[(result.algorithm, result.spp)].append(result)
+    cells = [_cell(members, metric) for _, members in sorted(groups.items())]
+    measurements = Measurements(study, claim, metric, axis_keys or [], seed_results, cells, {},
+                                {})
     for algorithm in measurements.algorithms:
-        series = measurements.series(algorithm)
-        fitted = [p for p in series if low <= p.spp <= high]
-        slope = fit_line([p.spp for p in fitted], [p.corrected_rmse for p in fitted])
-        time_line = fit_line([p.render_s for p in series], [p.corrected_rmse for p in series])
-        if slope:
-            measurements.slopes[algorithm] = slope
-        if time_line:
-            measurements.time_lines[algorithm] = time_line
+        mine = [r for r in seed_results if r.algorithm == algorithm]
+        for name in measurements.metric_names:
+            slope = _per_seed_slopes(mine, name, slope_range)
+            line = time_line(measurements.series(algorithm), name)
+            if slope:
+                measurements.slopes[(algorithm, name)] = slope
+            if line:
+                measurements.time_lines[(algorithm, name)] = line
     return measurements
 
 
@@ -105,44 +294,76 @@ def common_times(lines: list[Line]) -> tuple[list[float], bool]:
     return [math.exp(math.log(low) + i * step) for i in range(EQUAL_TIME_POINTS)], extrapolated
 
 
-def _bias_by_point(store: Store, study: str) -> dict[tuple[str, int], tuple[float, float, float]]:
-    """(algorithm, spp) -> (mean of mean_error, its standard error, mean rel_mse). The standard
-    error adds the reference's own level noise: every job is compared with the same reference,
-    so its error in the image level is common to all of them and does not average out over
-    seeds. The level of a reference with per-pixel variance v over P pixels has variance
-    about v / P (pixels independent; the three channels of a pixel counted as one, the
-    conservative choice since they are correlated)."""
-    rows = store.query(
-        "SELECT s.algorithm, s.spp, r.rel_mse, json_extract(r.result_json, '$.metrics.mean_error')"
-        " AS mean_error, f.noise_variance, j.pixels FROM study_jobs s "
-        "JOIN studies t ON t.id = s.study_id JOIN jobs j ON j.id = s.job_id "
-        "JOIN results r ON r.job_id = j.id JOIN reference_images f ON f.id = s.reference_id "
-        "WHERE t.name = ? AND j.status = 'done' AND r.rmse IS NOT NULL", (study,))
-    groups = defaultdict(list)
+def label_keys(label: str) -> list[str]:
+    """The key paths of an algorithm label built by jobs.algorithm_label ("sampler=sobol(
+    randomize=owen) integrator.nee=true" -> sampler, integrator.nee): a key starts the label or
+    follows a space; a value's own "k=v" follows "(" or ","."""
+    return re.findall(r"(?:^| )([\w.\[\]-]+)=", label)
+
+
+def _axis_values(keys: list[str], job: dict, variant: str | None) -> dict[str, str]:
+    """The values of the label's keys, read from the stored job as jobs.algorithm_label does."""
+    from .jobs import describe_value  # here: jobs imports config, which imports this module
+
+    return {key: (variant or "") if key == "variant" else
+            describe_value(get_path(job, key, "default")) for key in keys}
+
+
+def _references(rows) -> dict[str, Reference]:
+    references = {}
     for row in rows:
-        groups[(row["algorithm"], row["spp"])].append(row)
-    bias = {}
-    for key, members in groups.items():
-        errors = [m["mean_error"] for m in members if m["mean_error"] is not None]
-        rel_mse = statistics.fmean(m["rel_mse"] for m in members)
-        if len(errors) < 2:
-            bias[key] = (math.nan, math.nan, rel_mse)
+        path = row["reference_path"]
+        if path in references:
             continue
-        seed_variance = statistics.variance(errors) / len(errors)
-        reference_variance = (members[0]["noise_variance"] or 0.0) / members[0]["pixels"]
-        bias[key] = (statistics.fmean(errors), math.sqrt(seed_variance + reference_variance),
-                     rel_mse)
-    return bias
+        try:
+            image_mean = float(np.mean(exr.read_rgb(path)))
+        except (OSError, ValueError):
+            image_mean = math.nan   # a missing reference file: the bias cannot be scaled
+        references[path] = Reference(path, row["reference_noise_variance"] or 0.0,
+                                     row["pixels"], image_mean)
+    return references
 
 
-def render_measurements(store: Store, study: str,
-                        slope_range: tuple[int, int] | None = None) -> Measurements:
-    report = build_report(store, study)
-    bias = _bias_by_point(store, study)
-    points = []
-    for row in report.rows:
-        mean_error, mean_error_se, rel_mse = bias[(row.algorithm, row.spp)]
-        points.append(Point(row.algorithm, row.spp, row.seeds, row.rmse_mean,
-                            row.rmse_standard_error, row.corrected_rmse, rel_mse, mean_error,
-                            mean_error_se, row.render_s_mean, row.efficiency))
-    return with_fits(Measurements(study, points), slope_range)
+def _noise_warnings(results: list[SeedResult]) -> list[str]:
+    smallest_mse = {}
+    for r in results:
+        if r.reference is not None and r.metrics.get("rmse") is not None:
+            smallest_mse[r.reference] = min(smallest_mse.get(r.reference, math.inf),
+                                            r.metrics["rmse"] ** 2)
+    warnings = []
+    for reference, mse in sorted(smallest_mse.items(), key=lambda item: item[0].path):
+        noise = reference.noise_variance
+        if noise > REFERENCE_NOISE_FRACTION * mse:
+            warnings.append(f"reference {reference.path}: its own variance {noise:.3g} is not "
+                            f"well below the smallest measured MSE {mse:.3g} (ratio "
+                            f"{noise / mse:.2f}); raise reference.spp")
+    return warnings
+
+
+def _seed_result(row, keys: list[str], reference: Reference) -> SeedResult:
+    metrics = {name: row[name] for name in METRICS
+               if name in row.keys() and row[name] is not None}
+    if row["corrected_mse"] is not None:
+        metrics["corrected_rmse"] = math.sqrt(max(row["corrected_mse"], 0.0))
+    mean_error = row["mean_error"]
+    return SeedResult(row["algorithm"], _axis_values(keys, json.loads(row["job_json"]),
+                                                      row["variant"]),
+                      row["spp"], row["seed"], metrics, row["render_s"],
+                      math.nan if mean_error is None else mean_error, reference)
+
+
+def study_measurements(store: Store, study: str) -> Measurements:
+    """A render study's measurements from the store's rows of its finished jobs."""
+    [stored] = store.query("SELECT claim, config_json FROM studies WHERE name = ?", (study,))
+    config = json.loads(stored["config_json"])
+    rows = [row for row in store.study_result_rows(study) if row["rmse"] is not None]
+    keys = label_keys(rows[0]["algorithm"]) if rows else []
+    references = _references(rows)
+    results = [_seed_result(row, keys, references[row["reference_path"]]) for row in rows]
+    slope_range = config.get("slope_range")
+    measurements = aggregate(study, stored["claim"], results, ranking_metric(config),
+                             tuple(slope_range) if slope_range else None, keys)
+    measurements.status_counts = store.study_status_counts(study)
+    measurements.failures = [dict(row) for row in store.study_failures(study)]
+    measurements.warnings = _noise_warnings(results)
+    return measurements

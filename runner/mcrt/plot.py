@@ -2,7 +2,6 @@
 of one standard error), RMSE vs render time, and an image strip of crops beside the reference
 with error heat maps, in the manner of the chapter's Fig. 15.3/15.4."""
 
-from collections import defaultdict
 from pathlib import Path
 
 import matplotlib
@@ -12,40 +11,46 @@ import matplotlib.pyplot as plt  # noqa: E402  (the backend must be chosen first
 import numpy as np  # noqa: E402
 
 from . import exr  # noqa: E402
-from .report import Report  # noqa: E402
+from .measurements import Measurements  # noqa: E402
 from .store import Store  # noqa: E402
 
 STRIP_ALGORITHMS = 4    # rows of the image strip at most
 STRIP_SPP_LEVELS = 4    # columns of renders at most
 
 
-def _by_algorithm(report: Report):
-    lines = defaultdict(list)
-    for row in report.rows:
-        lines[row.algorithm].append(row)
-    return lines
+def _legend(m: Measurements, algorithm: str) -> str:
+    """The label with the slope every output reports: per-seed fits, mean ± s.e. over seeds."""
+    slope = m.slopes.get((algorithm, m.fit_metric))
+    if slope is None:
+        return algorithm
+    error = "" if np.isnan(slope.standard_error) else f" ± {slope.standard_error:.2f}"
+    return f"{algorithm} (slope {slope.slope:.2f}{error})"
 
 
-def plot_convergence(report: Report, path: Path, x_label: str = "samples per pixel") -> Path:
+def plot_convergence(m: Measurements, path: Path, x_label: str = "samples per pixel") -> Path:
+    """The ranking metric's mean over seeds against N, one standard error as bars."""
     figure, axes = plt.subplots(figsize=(7, 5))
-    for algorithm, rows in sorted(_by_algorithm(report).items()):
-        axes.errorbar([r.spp for r in rows], [r.rmse_mean for r in rows],
-                      yerr=[0 if np.isnan(r.rmse_standard_error) else r.rmse_standard_error
-                            for r in rows], marker="o", capsize=3, label=algorithm)
-    axes.set(xscale="log", yscale="log", xlabel=x_label, ylabel="RMSE",
-             title=f"{report.study}: RMSE vs {x_label}")
+    for algorithm in m.algorithms:
+        cells = [c for c in m.series(algorithm) if m.metric in c.metrics]
+        errors = [c.metrics[m.metric].standard_error for c in cells]
+        axes.errorbar([c.spp for c in cells], [c.metrics[m.metric].mean for c in cells],
+                      yerr=[0 if np.isnan(e) else e for e in errors], marker="o", capsize=3,
+                      label=_legend(m, algorithm))
+    axes.set(xscale="log", yscale="log", xlabel=x_label, ylabel=m.metric,
+             title=f"{m.study}: {m.metric} vs {x_label}")
     axes.legend(fontsize=7)
     axes.grid(True, which="both", alpha=0.3)
     return _save(figure, path)
 
 
-def plot_rmse_vs_time(report: Report, path: Path) -> Path:
+def plot_rmse_vs_time(m: Measurements, path: Path) -> Path:
     figure, axes = plt.subplots(figsize=(7, 5))
-    for algorithm, rows in sorted(_by_algorithm(report).items()):
-        axes.plot([r.render_s_mean for r in rows], [r.rmse_mean for r in rows], marker="o",
-                  label=algorithm)
-    axes.set(xscale="log", yscale="log", xlabel="render time (s, one thread)", ylabel="RMSE",
-             title=f"{report.study}: RMSE vs render time")
+    for algorithm in m.algorithms:
+        cells = [c for c in m.series(algorithm) if m.metric in c.metrics]
+        axes.plot([c.render_s for c in cells], [c.metrics[m.metric].mean for c in cells],
+                  marker="o", label=algorithm)
+    axes.set(xscale="log", yscale="log", xlabel="render time (s, one thread)", ylabel=m.metric,
+             title=f"{m.study}: {m.metric} vs render time")
     axes.legend(fontsize=7)
     axes.grid(True, which="both", alpha=0.3)
     return _save(figure, path)
@@ -61,10 +66,10 @@ def _center_crop(image: np.ndarray) -> np.ndarray:
     return image[height // 4: height - height // 4, width // 4: width - width // 4]
 
 
-def plot_image_strip(store: Store, report: Report, path: Path) -> Path | None:
+def plot_image_strip(store: Store, m: Measurements, path: Path) -> Path | None:
     """Seed-0-or-lowest renders at up to four spp levels per algorithm, each above its
     |render - reference| heat map, with the reference at the right."""
-    rows = [dict(row) for row in store.study_result_rows(report.study)]
+    rows = [dict(row) for row in store.study_result_rows(m.study)]
     rows = [row for row in rows if row["image_path"] and Path(row["image_path"]).is_file()]
     if not rows:
         return None
@@ -101,7 +106,7 @@ def plot_image_strip(store: Store, report: Report, path: Path) -> Path | None:
         if reference is not None:
             grid[2 * a, -1].imshow(_display(reference))
             grid[2 * a, -1].set_title("reference", fontsize=7)
-    figure.suptitle(f"{report.study}: crops, |error| below each")
+    figure.suptitle(f"{m.study}: crops, |error| below each")
     return _save(figure, path)
 
 
@@ -113,9 +118,9 @@ def _save(figure, path: Path) -> Path:
     return path
 
 
-def plot_study(store: Store, report: Report, folder: Path) -> list[Path]:
+def plot_study(store: Store, m: Measurements, folder: Path) -> list[Path]:
     folder = Path(folder)
-    paths = [plot_convergence(report, folder / f"{report.study}-rmse-vs-spp.png"),
-             plot_rmse_vs_time(report, folder / f"{report.study}-rmse-vs-time.png"),
-             plot_image_strip(store, report, folder / f"{report.study}-image-strip.png")]
+    paths = [plot_convergence(m, folder / f"{m.study}-rmse-vs-spp.png"),
+             plot_rmse_vs_time(m, folder / f"{m.study}-rmse-vs-time.png"),
+             plot_image_strip(store, m, folder / f"{m.study}-image-strip.png")]
     return [path for path in paths if path is not None]

@@ -384,7 +384,8 @@ class Store:
         return self.query(
             "SELECT s.algorithm, s.variant, s.spp, s.seed, j.identity, r.rmse, r.rel_mse, r.mae, "
             "r.corrected_mse, r.render_s, r.wall_s, r.paths_per_s, r.image_path, "
-            "f.path AS reference_path, f.noise_variance AS reference_noise_variance "
+            "json_extract(r.result_json, '$.metrics.mean_error') AS mean_error, j.job_json, "
+            "j.pixels, f.path AS reference_path, f.noise_variance AS reference_noise_variance "
             "FROM study_jobs s JOIN studies t ON t.id = s.study_id "
             "JOIN jobs j ON j.id = s.job_id JOIN results r ON r.job_id = j.id "
             "JOIN reference_images f ON f.id = s.reference_id "

@@ -1,11 +1,10 @@
 """The write-up of one study into results/<study>/: report.md (claim, verdict with the numbers it
-rests on, slopes, equal-time table, the report's table, plots, the config, provenance and the
-command that reproduces it), its PNG plots, and summary.json, from which `write_index` builds
-results/README.md. Everything is read from the store; nothing is computed that the store's rows
-do not hold."""
+rests on, and report.py's tables: comparison, slopes, equal time, bias; plots, the config,
+provenance and the command that reproduces it), its PNG plots, and summary.json, from which
+`write_index` builds results/README.md. Everything is read from the store; nothing is computed
+that the store's rows do not hold."""
 
 import json
-import math
 import os
 import platform
 import subprocess
@@ -13,13 +12,23 @@ from pathlib import Path
 
 from . import integrate_study, plot
 from .canonical import file_checksum
-from .measurements import Measurements, common_times, render_measurements
+from .measurements import study_measurements
 from .paths import REPO_ROOT
-from .report import build_report, format_markdown
+from .report import (
+    Report,
+    bias_table,
+    comparison_table,
+    equal_time_table,
+    expectation_table,
+    job_notes,
+    judged,
+    markdown_section,
+    slope_table,
+)
 from .store import Store
-from .verdict import HOLDS, NOT, PART, evaluate, study_verdict
+from .verdict import HOLDS, NOT, NOT_SETTLED, PART
 
-MARKS = {HOLDS: "✓", PART: "~", NOT: "✗"}   # per expectation in the index line
+MARKS = {HOLDS: "✓", PART: "~", NOT: "✗", NOT_SETTLED: "?"}   # per expectation in the index
 
 
 def _git_commit() -> str:
@@ -48,76 +57,25 @@ def _cell(text: str) -> str:
     return text.replace("|", "\\|")
 
 
-def _number(value: float, digits: int = 3) -> str:
-    return "—" if value is None or not math.isfinite(value) else f"{value:.{digits}g}"
+def _verdict_section(report: Report, reading: str) -> list[str]:
+    lines = markdown_section(expectation_table(report))
+    return lines + ([f"Reading: {reading}", ""] if reading else [])
 
 
-def _slope_table(measurements: Measurements) -> list[str]:
-    lines = ["| algorithm | RMSE ∝ N^slope | ± s.e. | points | N range |",
-             "| --- | ---: | ---: | ---: | --- |"]
-    for algorithm, line in sorted(measurements.slopes.items()):
-        lines.append(f"| {algorithm} | {line.slope:.3f} | {_number(line.standard_error, 2)} | "
-                     f"{line.points} | {line.x_range[0]:g}..{line.x_range[1]:g} |")
-    return lines
-
-
-def _equal_time_table(measurements: Measurements) -> list[str]:
-    lines_by_algorithm = measurements.time_lines
-    if len(lines_by_algorithm) < 2:
-        return []
-    times, extrapolated = common_times(list(lines_by_algorithm.values()))
-    header = " | ".join(f"{t:.3g} s" for t in times)
-    rows = [f"| algorithm | {header} | RMSE ∝ time^slope |",
-            "| --- | " + " | ".join("---:" for _ in times) + " | ---: |"]
-    for algorithm, line in sorted(lines_by_algorithm.items(),
-                                  key=lambda item: item[1].at(times[len(times) // 2])):
-        values = " | ".join(_number(line.at(t), 4) for t in times)
-        rows.append(f"| {algorithm} | {values} | {line.slope:.3f} |")
-    note = (" The measured time ranges do not all overlap, so some values extrapolate the "
-            "fitted lines." if extrapolated else "")
-    return ["## At equal time", "",
-            "Noise-corrected RMSE read off each algorithm's least-squares line log RMSE = a + b "
-            "log(render time) at common times (one job, one thread), best first at the middle "
-            f"time.{note}", "", *rows, ""]
-
-
-def _bias_table(measurements: Measurements) -> list[str]:
-    points = [p for p in measurements.points if math.isfinite(p.mean_error_standard_error)]
-    if not points:
-        return []
-    rows = ["| algorithm | spp | mean error | ± s.e. | \\|mean error\\| / s.e. |",
-            "| --- | ---: | ---: | ---: | ---: |"]
-    for p in points:
-        score = abs(p.mean_error) / p.mean_error_standard_error
-        rows.append(f"| {p.algorithm} | {p.spp} | {p.mean_error:.3g} | "
-                    f"{p.mean_error_standard_error:.2g} | {score:.2f} |")
-    return ["## Bias of the image level", "",
-            "Mean error (render − reference, over all pixels and channels), mean over seeds; the "
-            "standard error combines the spread over seeds with the reference's own level noise "
-            "(runner/mcrt/measurements.py).", "", *rows, ""]
-
-
-def _points_table(measurements: Measurements) -> list[str]:
-    rows = ["| algorithm | N | seeds | RMSE (mean over seeds) | ± s.e. | RMSE over all trials | "
-            "s per estimate |", "| --- | ---: | ---: | ---: | ---: | ---: | ---: |"]
-    for p in sorted(measurements.points, key=lambda p: (p.algorithm, p.spp)):
-        rows.append(f"| {p.algorithm} | {p.spp} | {p.seeds} | {_number(p.rmse, 4)} | "
-                    f"{_number(p.rmse_standard_error, 2)} | {_number(p.corrected_rmse, 4)} | "
-                    f"{_number(p.render_s, 3)} |")
-    return rows
-
-
-def _verdict_section(verdict: str, outcomes, reading: str) -> list[str]:
-    lines = ["## Expectations", "",
-             f"Verdict **{verdict}**, computed by runner/mcrt/verdict.py from the config's "
-             "expectations:", "",
-             "| # | expectation | grade | the numbers |", "| ---: | --- | --- | --- |"]
-    for outcome in outcomes:
-        lines.append(f"| {outcome.index} | {_cell(outcome.why or outcome.kind)} | "
-                     f"{outcome.grade} | {_cell(outcome.detail)} |")
-    if reading:
-        lines += ["", f"Reading: {reading}"]
-    return lines + [""]
+def _measured(store: Store, study_name: str, config: dict, renderer_version: str,
+              folder: Path) -> tuple[Report, list[Path]]:
+    """The study's report and its plots (one convergence plot per integrand for integrals)."""
+    if config.get("kind") != integrate_study.KIND:
+        report = judged(study_measurements(store, study_name), config["expectations"])
+        return report, plot.plot_study(store, report.measurements, folder)
+    study, errors = integrate_study.parse_integration_study(config, Path(study_name))
+    if errors:
+        raise ValueError("; ".join(errors))
+    measurements = integrate_study.integration_measurements(store, study, renderer_version)
+    plots = [plot.plot_convergence(integrate_study.for_integrand(measurements, study, name),
+                                   folder / f"{study_name}-{name}-rmse-vs-n.png", "N points")
+             for name in dict.fromkeys(config["integrands"])]
+    return judged(measurements, config["expectations"]), plots
 
 
 def write_study_report(store: Store, study_name: str, folder: Path, renderer_version: str,
@@ -129,38 +87,18 @@ def write_study_report(store: Store, study_name: str, folder: Path, renderer_ver
                                     (study_name,))[0]["config_json"])
     if not config.get("expectations"):
         raise ValueError(f"study {study_name!r} has no expectations: a verdict needs at least one")
+    report, plots = _measured(store, study_name, config, renderer_version, folder)
+    m = report.measurements
+    tables = [comparison_table(m), slope_table(m), equal_time_table(m), bias_table(report)]
     if config.get("kind") == integrate_study.KIND:
-        study, errors = integrate_study.parse_integration_study(config, Path(study_name))
-        if errors:
-            raise ValueError("; ".join(errors))
-        measurements = integrate_study.integration_measurements(store, study, renderer_version)
-        integrands = list(dict.fromkeys(config["integrands"]))
-        plots = [plot.plot_convergence(integrate_study.as_report(measurements, study, name),
-                                       folder / f"{study_name}-{name}-rmse-vs-n.png",
-                                       "N points")
-                 for name in integrands]
-        table = _points_table(measurements)
-        equal_time = []   # times of single integrations are mostly process start-up
-    else:
-        slope_range = config.get("slope_range")
-        measurements = render_measurements(store, study_name,
-                                           tuple(slope_range) if slope_range else None)
-        report = build_report(store, study_name)
-        plots = plot.plot_study(store, report, folder)
-        table = format_markdown(report).splitlines()[4:]   # without its title and claim
-        equal_time = _equal_time_table(measurements)
-    outcomes = evaluate(measurements, config["expectations"])
-    verdict = study_verdict(outcomes)
+        tables[2] = None   # times of single integrations are mostly process start-up
+    notes = job_notes(m)
     lines = [f"# Study `{study_name}`", "", f"**Claim.** {config['claim']}", "",
-             f"**Verdict: {verdict}.**", "",
-             *_verdict_section(verdict, outcomes, config.get("reading", "")),
-             "## Convergence slopes", "",
-             "Least squares of log(noise-corrected RMSE) on log N over the sample counts "
-             "(N = spp, or points for integrals), ± the slope's standard error from the "
-             "residuals. Plain Monte Carlo: −1/2.", "", *_slope_table(measurements), "",
-             *equal_time, *_bias_table(measurements),
-             "## Table", "", *table, "", "## Plots", "",
-             *[f"![{path.stem}]({path.name})" for path in plots], "",
+             f"**Verdict: {report.verdict}.**", "",
+             *_verdict_section(report, config.get("reading", "")),
+             *[line for table in tables if table for line in markdown_section(table)],
+             notes[0], *[f"- {note}" for note in notes[1:]], "",
+             "## Plots", "", *[f"![{path.stem}]({path.name})" for path in plots], "",
              "## Reproduce", "", "```", command, "```", "",
              f"Renderer `mcrt-render --version` {renderer_version}"
              + (f" (binary SHA-256 {file_checksum(renderer)[:16]})" if renderer else "")
@@ -169,11 +107,12 @@ def write_study_report(store: Store, study_name: str, folder: Path, renderer_ver
              "## Config", "", "```json", json.dumps(config, indent=2), "```", ""]
     path = folder / "report.md"
     path.write_text("\n".join(lines))
-    summary = {"study": study_name, "claim": config["claim"], "verdict": verdict,
-               "key_numbers": _key_numbers(outcomes), "plot": plots[0].name if plots else None,
+    summary = {"study": study_name, "claim": config["claim"], "verdict": report.verdict,
+               "key_numbers": _key_numbers(report.outcomes),
+               "plot": plots[0].name if plots else None,
                "outcomes": [{"grade": o.grade, "detail": o.detail, "short": o.short,
                              "why": o.why}
-                            for o in outcomes]}
+                            for o in report.outcomes]}
     (folder / "summary.json").write_text(json.dumps(summary, indent=2) + "\n")
     return path
 

@@ -1,6 +1,7 @@
 """A study's verdict, computed from its measurements: each expectation in the config's
 `expectations` list (docs/studies.md) is checked against the numbers and graded `holds`,
-`holds only in part` or `does not hold here`, with a sentence giving the numbers it rests on.
+`holds only in part`, `does not hold here` or (a bias check too weak to have seen the bias the
+config forbids) `not settled`, with a sentence giving the numbers it rests on.
 
 An expectation that compares at several points (every spp, every common time, every algorithm)
 holds when all of them pass, does not hold when none does, and holds in part otherwise. A slope
@@ -12,20 +13,28 @@ import fnmatch
 import math
 from dataclasses import dataclass
 
-from . import student_t
-from .measurements import Line, Measurements, common_times, fit_line
+import numpy as np
+from scipy import optimize, stats
+
+from .measurements import METRICS, Cell, Line, Measurements, common_times, time_line
 
 HOLDS, PART, NOT = "holds", "holds only in part", "does not hold here"
+NOT_SETTLED = "not settled"   # passed, but too weak to have seen what the config forbids
 SLOPE_TOLERANCE_SE = 2.0
-# metric -> whether larger is better (for "best"); all are fields of measurements.Point.
-METRICS = {"rmse": False, "corrected_rmse": False, "rel_mse": False, "render_s": False,
-           "efficiency": True}
+# Defaults of an `unbiased` expectation: the largest bias the claim tolerates, in % of the
+# image mean, and the power the check must have to detect it (docs/studies.md).
+DEFAULT_MAX_BIAS_PERCENT = 0.5
+DEFAULT_POWER = 0.8
+# metric -> whether larger is better (for "best"); the per-seed metrics and two of every cell.
+LARGER_IS_BETTER = {**dict.fromkeys(METRICS, False), "render_s": False, "efficiency": True}
 TYPES = {"slope": {"algorithm", "within"},
          "compare": {"metric", "algorithm", "is", "than"},
          "equal_time": {"algorithm", "is", "than"},
          "best": {"metric", "algorithm"},
          "unbiased": {"algorithms", "within_se"}}
 OPTIONAL = {"why", "spp", "among"}
+OPTIONAL_BY_TYPE = {"slope": {"metric"}, "equal_time": {"metric"},
+                    "unbiased": {"max_bias_percent", "power"}}
 
 
 @dataclass
@@ -61,15 +70,16 @@ def expectation_errors(expectations, labels: list[str] | None) -> list[str]:
         required = TYPES[kind]
         for key in sorted(required - set(expectation)):
             errors.append(f"{where}.{key}: required for type {kind!r}")
-        for key in sorted(set(expectation) - required - OPTIONAL - {"type"}):
+        allowed = required | OPTIONAL | OPTIONAL_BY_TYPE.get(kind, set()) | {"type"}
+        for key in sorted(set(expectation) - allowed):
             errors.append(f"{where}.{key}: unknown key for type {kind!r}")
         within = expectation.get("within")
         if kind == "slope" and not (isinstance(within, list) and len(within) == 2 and all(
                 isinstance(v, int | float) for v in within) and within[0] < within[1]):
             errors.append(f"{where}.within: expected [low, high] with low < high, got {within!r}")
-        if "metric" in expectation and expectation["metric"] not in METRICS | {
+        if "metric" in expectation and expectation["metric"] not in LARGER_IS_BETTER | {
                 "equal_time_rmse": False}:
-            errors.append(f"{where}.metric: expected one of {', '.join(METRICS)}"
+            errors.append(f"{where}.metric: expected one of {', '.join(LARGER_IS_BETTER)}"
                           f"{', equal_time_rmse' if kind == 'best' else ''}, got "
                           f"{expectation['metric']!r}")
         if kind != "best" and expectation.get("metric") == "equal_time_rmse":
@@ -80,6 +90,12 @@ def expectation_errors(expectations, labels: list[str] | None) -> list[str]:
         if kind == "unbiased" and not (isinstance(expectation.get("within_se"), int | float)
                                        and expectation["within_se"] > 0):
             errors.append(f"{where}.within_se: expected a number of standard errors > 0")
+        if not _is_number_in(expectation.get("max_bias_percent", 1.0), 0.0, math.inf):
+            errors.append(f"{where}.max_bias_percent: expected a percentage > 0, got "
+                          f"{expectation['max_bias_percent']!r}")
+        if not _is_number_in(expectation.get("power", 0.5), 0.0, 1.0):
+            errors.append(f"{where}.power: expected a probability between 0 and 1, got "
+                          f"{expectation['power']!r}")
         if labels is not None:
             for key, name in _named_algorithms(expectation):
                 if name not in labels:
@@ -91,27 +107,39 @@ def expectation_errors(expectations, labels: list[str] | None) -> list[str]:
     return errors
 
 
+def _is_number_in(value, low: float, high: float) -> bool:
+    return isinstance(value, int | float) and not isinstance(value, bool) and low < value < high
+
+
 def _grade_fraction(passed: int, total: int) -> str:
     return HOLDS if total and passed == total else NOT if passed == 0 else PART
 
 
-def _points_by_spp(measurements: Measurements, algorithm: str, spp_filter) -> dict:
-    return {p.spp: p for p in measurements.series(algorithm)
-            if spp_filter is None or p.spp in spp_filter}
+def _cells_by_spp(measurements: Measurements, algorithm: str, spp_filter) -> dict[int, Cell]:
+    return {c.spp: c for c in measurements.series(algorithm)
+            if spp_filter is None or c.spp in spp_filter}
+
+
+def _fit_metric(measurements: Measurements, e: dict) -> str:
+    """What a slope or equal-time expectation is fitted on: its own `metric`, else the study's
+    (in its noise-corrected form when measured)."""
+    return e.get("metric") or measurements.fit_metric
 
 
 # Each check returns (grade, detail, short).
 def _slope(measurements: Measurements, e: dict) -> tuple[str, str, str]:
-    line = measurements.slopes.get(e["algorithm"])
-    if line is None:
+    metric = _fit_metric(measurements, e)
+    fitted = measurements.slopes.get((e["algorithm"], metric))
+    if fitted is None:
         return NOT, f"{e['algorithm']}: fewer than two sample counts measured, no slope", "—"
     low, high = e["within"]
-    error = line.standard_error if math.isfinite(line.standard_error) else 0.0
-    distance = max(low - line.slope, line.slope - high, 0.0)
+    error = fitted.standard_error if math.isfinite(fitted.standard_error) else 0.0
+    distance = max(low - fitted.slope, fitted.slope - high, 0.0)
     grade = HOLDS if distance == 0 else PART if distance <= SLOPE_TOLERANCE_SE * error else NOT
-    return grade, (f"{e['algorithm']}: slope {line.slope:.3f} ± {error:.3f} over "
-                   f"{line.points} points, expected in [{low}, {high}]"), (
-        f"slope {line.slope:.2f} ± {error:.2f}")
+    return grade, (f"{e['algorithm']}: slope of {metric} {fitted.slope:.3f} ± {error:.3f} "
+                   f"(mean ± s.e. over {fitted.seeds} per-seed fits, N "
+                   f"{fitted.spp_range[0]}..{fitted.spp_range[1]}), expected in [{low}, {high}]"
+                   ), f"slope {fitted.slope:.2f} ± {error:.2f}"
 
 
 def _passes(value: float, other: float, direction: str) -> bool:
@@ -123,14 +151,15 @@ def _span(values: list[float]) -> str:
 
 
 def _compare(measurements: Measurements, e: dict) -> tuple[str, str, str]:
-    mine = _points_by_spp(measurements, e["algorithm"], e.get("spp"))
-    theirs = _points_by_spp(measurements, e["than"], e.get("spp"))
-    shared = sorted(set(mine) & set(theirs))
+    mine = _cells_by_spp(measurements, e["algorithm"], e.get("spp"))
+    theirs = _cells_by_spp(measurements, e["than"], e.get("spp"))
     metric = e["metric"]
-    passed = [spp for spp in shared if _passes(getattr(mine[spp], metric),
-                                               getattr(theirs[spp], metric), e["is"])]
-    ratios = {spp: getattr(mine[spp], metric) / getattr(theirs[spp], metric)
-              for spp in shared if getattr(theirs[spp], metric)}
+    shared = sorted(spp for spp in set(mine) & set(theirs)
+                    if _has(mine[spp], metric) and _has(theirs[spp], metric))
+    passed = [spp for spp in shared if _passes(mine[spp].value(metric),
+                                               theirs[spp].value(metric), e["is"])]
+    ratios = {spp: mine[spp].value(metric) / theirs[spp].value(metric)
+              for spp in shared if theirs[spp].value(metric)}
     listing = ", ".join(f"{spp}: {ratio:.3g}" for spp, ratio in ratios.items())
     return _grade_fraction(len(passed), len(shared)), (
         f"{metric} of {e['algorithm']} {e['is']} than {e['than']} at {len(passed)} of "
@@ -138,43 +167,50 @@ def _compare(measurements: Measurements, e: dict) -> tuple[str, str, str]:
         f"{metric} ratio {_span(list(ratios.values()))} ({len(passed)}/{len(shared)} {e['is']})")
 
 
-def _time_line(measurements: Measurements, algorithm: str, spp_filter) -> Line | None:
-    """The study's fitted RMSE-vs-time line, or one refitted over the listed spp only."""
+def _has(cell: Cell, metric: str) -> bool:
+    return metric in cell.metrics or metric in ("render_s", "efficiency")
+
+
+def _time_line(measurements: Measurements, algorithm: str, metric: str, spp_filter
+               ) -> Line | None:
+    """The study's fitted metric-vs-time line, or one refitted over the listed spp only."""
     if spp_filter is None:
-        return measurements.time_lines.get(algorithm)
-    points = _points_by_spp(measurements, algorithm, spp_filter).values()
-    return fit_line([p.render_s for p in points], [p.corrected_rmse for p in points])
+        return measurements.time_lines.get((algorithm, metric))
+    return time_line(list(_cells_by_spp(measurements, algorithm, spp_filter).values()), metric)
 
 
 def _equal_time(measurements: Measurements, e: dict) -> tuple[str, str, str]:
-    lines = [_time_line(measurements, e[key], e.get("spp")) for key in ("algorithm", "than")]
+    metric = _fit_metric(measurements, e)
+    lines = [_time_line(measurements, e[key], metric, e.get("spp")) for key in ("algorithm",
+                                                                               "than")]
     if None in lines:
         return NOT, "an algorithm has fewer than two measured times", "—"
     times, extrapolated = common_times(lines)
     ratios = [lines[0].at(t) / lines[1].at(t) for t in times]
     passed = sum(_passes(r, 1.0, e["is"]) for r in ratios)
     return _grade_fraction(passed, len(times)), (
-        f"fitted RMSE of {e['algorithm']} / {e['than']} at {len(times)} common times "
+        f"fitted {metric} of {e['algorithm']} / {e['than']} at {len(times)} common times "
         f"{times[0]:.3g}..{times[-1]:.3g} s: " + ", ".join(f"{r:.3g}" for r in ratios)
         + f"; {e['is']} at {passed} of {len(times)}"
         + (" (time ranges do not overlap: extrapolated)" if extrapolated else "")), (
-        f"equal-time RMSE ratio {_span(ratios)} ({passed}/{len(times)} {e['is']})")
+        f"equal-time {metric} ratio {_span(ratios)} ({passed}/{len(times)} {e['is']})")
 
 
 def _best(measurements: Measurements, e: dict) -> tuple[str, str, str]:
     among = e.get("among") or measurements.algorithms
     if e["metric"] == "equal_time_rmse":
-        lines = {a: measurements.time_lines[a] for a in among if a in measurements.time_lines}
+        metric = measurements.fit_metric
+        lines = {a: measurements.time_lines[(a, metric)] for a in among
+                 if (a, metric) in measurements.time_lines}
         times, extrapolated = common_times(list(lines.values()))
         winners = [min(lines, key=lambda a, t=t: lines[a].at(t)) for t in times]
         where = [f"{t:.3g} s" for t in times]
         note = " (time ranges do not overlap: extrapolated)" if extrapolated else ""
     else:
-        larger_is_better = METRICS[e["metric"]]
-        by_spp = {a: _points_by_spp(measurements, a, e.get("spp")) for a in among}
-        shared = sorted(set.intersection(*(set(points) for points in by_spp.values())))
-        pick = max if larger_is_better else min
-        winners = [pick(among, key=lambda a, s=s: getattr(by_spp[a][s], e["metric"]))
+        by_spp = {a: _cells_by_spp(measurements, a, e.get("spp")) for a in among}
+        shared = sorted(set.intersection(*(set(cells) for cells in by_spp.values())))
+        pick = max if LARGER_IS_BETTER[e["metric"]] else min
+        winners = [pick(among, key=lambda a, s=s: by_spp[a][s].value(e["metric"]))
                    for s in shared]
         where, note = [f"{s} spp" for s in shared], ""
     passed = sum(winner == e["algorithm"] for winner in winners)
@@ -186,29 +222,86 @@ def _best(measurements: Measurements, e: dict) -> tuple[str, str, str]:
         f" (else {', '.join(sorted(set(winners) - {e['algorithm']}))})")
 
 
+def t_band(normal_sigmas: float, dof: int) -> float:
+    """The |t| beyond which Student's t with `dof` degrees of freedom lies with the same
+    two-sided probability as a normal variable beyond `normal_sigmas`: with n seeds the
+    standard error is itself estimated from n values, so mean / s.e. follows t with n - 1
+    degrees of freedom (at 4 seeds |t| > 4 happens 2.8 % of the time, not 0.006 %)."""
+    return float(stats.t.isf(stats.norm.sf(normal_sigmas), dof))
+
+
+def detectable_shift(band: float, dof: int, power: float) -> float:
+    """The smallest true bias, in standard errors, that the two-sided t-test with this band
+    detects with probability `power`: the noncentrality delta where P(|T'| > band) = power
+    for T' noncentral t (dof, delta)."""
+    def shortfall(delta: float) -> float:
+        # The far tail underflows to NaN for large delta, where it is 0 to double precision.
+        far_tail = float(np.nan_to_num(stats.nct.cdf(-band, dof, delta)))
+        return float(stats.nct.sf(band, dof, delta)) + far_tail - power
+
+    high = band + 1.0
+    while shortfall(high) < 0:
+        high *= 2.0
+    return float(optimize.brentq(shortfall, 0.0, high, xtol=1e-9))
+
+
+@dataclass
+class BiasCheck:
+    cell: Cell
+    score: float          # |mean error| / s.e.
+    band: float           # the t band at within_se's false-alarm rate
+    detectable: float     # smallest bias detected at the configured power, % of the image mean
+
+    @property
+    def biased(self) -> bool:
+        return self.score >= self.band
+
+
+def check_bias(cell: Cell, within_se: float, power: float) -> BiasCheck:
+    bias = cell.bias
+    band = t_band(within_se, cell.seeds - 1)
+    score = abs(bias.mean_error) / bias.standard_error if bias.standard_error > 0 else math.inf
+    detectable = (100.0 * detectable_shift(band, cell.seeds - 1, power) * bias.standard_error
+                  / bias.image_mean)
+    return BiasCheck(cell, score, band, detectable if math.isfinite(detectable) else math.inf)
+
+
 def _unbiased(measurements: Measurements, e: dict) -> tuple[str, str, str]:
-    """|mean error| against `within_se` standard errors, where the standard error comes from a
-    few seeds: the band is widened to Student's t with seeds - 1 degrees of freedom at the same
-    two-sided probability, so the test's false-alarm rate is the one `within_se` promises."""
-    checked = [p for p in measurements.points if fnmatch.fnmatch(p.algorithm, e["algorithms"])
-               and (e.get("spp") is None or p.spp in e["spp"])
-               and math.isfinite(p.mean_error_standard_error) and p.seeds >= 2]
-    scores = [(abs(p.mean_error) / p.mean_error_standard_error
-               if p.mean_error_standard_error > 0 else math.inf,
-               student_t.critical_value(e["within_se"], p.seeds - 1), p) for p in checked]
-    passed = sum(score < band for score, band, _ in scores)
-    worst_score, worst_band, worst = (max(scores, key=lambda s: s[0] / s[1]) if scores
-                                      else (math.nan, math.nan, None))
-    bands = sorted({round(band, 1) for _, band, _ in scores})
-    band_text = " or ".join(f"{b:g}" for b in bands)
-    worst_text = (f"; largest |mean error| / s.e. = {worst_score:.2f} against {worst_band:.1f} "
-                  f"({worst.algorithm}, {worst.spp} spp: {worst.mean_error:.3g} ± "
-                  f"{worst.mean_error_standard_error:.3g})" if worst else "")
-    return _grade_fraction(passed, len(scores)), (
-        f"|mean error| / s.e. below {band_text} (Student's t with seeds - 1 degrees of freedom at "
-        f"the two-sided probability of {e['within_se']} normal sigma) at {passed} of {len(scores)} "
-        f"points{worst_text}"), (
-        f"bias ≤ {worst_score:.1f} s.e. ({passed}/{len(scores)} within t-band {band_text})")
+    """|mean error| against a Student's t band at the false-alarm rate of `within_se` normal
+    sigma; a point that passes is settled only if the check could have seen the largest bias
+    the claim tolerates (`max_bias_percent` of the image mean) with the configured power."""
+    tolerance = e.get("max_bias_percent", DEFAULT_MAX_BIAS_PERCENT)
+    power = e.get("power", DEFAULT_POWER)
+    checks = [check_bias(c, e["within_se"], power) for c in measurements.cells
+              if fnmatch.fnmatch(c.algorithm, e["algorithms"])
+              and (e.get("spp") is None or c.spp in e["spp"])
+              and c.bias is not None and c.seeds >= 2]
+    clean = [check for check in checks if not check.biased]
+    unsettled = [check for check in clean if not check.detectable <= tolerance]
+    grade = _grade_fraction(len(clean), len(checks))
+    if grade == HOLDS and unsettled:
+        grade = NOT_SETTLED
+    worst = max(checks, key=lambda c: c.score / c.band, default=None)
+    weakest = max(checks, key=lambda c: c.detectable, default=None)
+    bands = " or ".join(f"{b:g}" for b in sorted({round(c.band, 1) for c in checks}))
+    worst_text = (f"; largest |mean error| / s.e. = {worst.score:.2f} against {worst.band:.1f} "
+                  f"({worst.cell.algorithm}, {worst.cell.spp} spp: "
+                  f"{worst.cell.bias.mean_error:.3g} ± {worst.cell.bias.standard_error:.3g})"
+                  if worst else "")
+    power_text = (f"; smallest bias detectable with {power:.0%} power: "
+                  f"{_span([c.detectable for c in checks])} % of the image mean (worst "
+                  f"{weakest.cell.algorithm}, {weakest.cell.spp} spp, {weakest.cell.seeds} seeds)"
+                  f", the config tolerates {tolerance:g} %: settled at "
+                  f"{len(clean) - len(unsettled)} of {len(checks)}"
+                  if weakest else "")
+    return grade, (
+        f"|mean error| / s.e. below {bands or '—'} (Student's t with seeds - 1 degrees of "
+        f"freedom at the two-sided probability of {e['within_se']} normal sigma) at "
+        f"{len(clean)} of {len(checks)} points{worst_text}{power_text}"), (
+        f"bias ≤ {worst.score if worst else math.nan:.1f} s.e. ({len(clean)}/{len(checks)} "
+        f"within t-band {bands or '—'}); detects ≥ "
+        f"{weakest.detectable if weakest else math.nan:.2g} % of the mean, needs ≤ "
+        f"{tolerance:g} %")
 
 
 CHECKS = {"slope": _slope, "compare": _compare, "equal_time": _equal_time, "best": _best,
@@ -225,7 +318,13 @@ def evaluate(measurements: Measurements, expectations: list[dict]) -> list[Outco
 
 
 def study_verdict(outcomes: list[Outcome]) -> str:
+    """holds when every expectation holds; not settled when the rest hold and some are not
+    settled; does not hold when none holds even in part; else holds only in part."""
     if not outcomes:
         raise ValueError("no expectations: a verdict needs at least one")
     grades = {outcome.grade for outcome in outcomes}
-    return HOLDS if grades == {HOLDS} else NOT if grades == {NOT} else PART
+    if grades == {HOLDS}:
+        return HOLDS
+    if grades <= {HOLDS, NOT_SETTLED}:
+        return NOT_SETTLED
+    return NOT if grades == {NOT} else PART
