@@ -123,7 +123,7 @@ def test_run_and_report_write_a_self_contained_page(study):
     text = Path(study.page).read_text(encoding="utf-8")
     assert text.count('src="data:image/png;base64,') == 3             # the three plots
     assert not re.search(r'(src|href)="(?!data:)', text)                # nothing to fetch
-    assert "no verdict recorded" in text
+    assert "no verdict: the config has no expectations" in text
 
 
 def test_default_page_shows_only_the_lowest_seed(study):
@@ -139,7 +139,7 @@ def test_tables_render_every_row_and_sort_by_any_column(page, study):
     report_rows = study.mcrt.rows("SELECT COUNT(DISTINCT algorithm || ' ' || spp) FROM study_jobs")
     assert page.locator("#comparison tbody tr").count() == report_rows[0][0] == 6
     assert page.locator("#slopes tbody tr").count() == 2
-    column = page.locator("#comparison th").all_text_contents().index("RMSE")
+    column = page.locator("#comparison th").all_text_contents().index("rmse")
     heading = page.locator("#comparison th").nth(column)
     cells = page.locator(f"#comparison tbody td:nth-child({column + 1})")
     heading.click()

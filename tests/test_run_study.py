@@ -30,7 +30,7 @@ def test_run_records_every_job_and_a_rerun_renders_nothing(mcrt):
 def test_report_numbers_recomputed_from_raw_rows(mcrt):
     mcrt.run("run", mcrt.write_config(tiny_study()), "--no-plots")
     report = json.loads(mcrt.run("report", "tiny", "--format", "json").stdout)
-    raw = mcrt.rows("SELECT s.algorithm, s.spp, r.rmse, r.corrected_mse, r.render_s "
+    raw = mcrt.rows("SELECT s.algorithm, s.spp, r.rmse, r.corrected_mse, r.render_s, s.seed "
                     "FROM study_jobs s JOIN results r ON r.job_id = s.job_id")
     assert len(report["rows"]) == 6
     for row in report["rows"]:
@@ -43,17 +43,23 @@ def test_report_numbers_recomputed_from_raw_rows(mcrt):
         mse, time_s = statistics.fmean(r * r for r in rmse), statistics.fmean(m[4] for m in members)
         assert math.isclose(row["efficiency"], 1 / (mse * time_s), rel_tol=1e-9)
         corrected = statistics.fmean(math.sqrt(max(m[3], 0)) for m in members)
-        assert math.isclose(row["corrected_rmse"], corrected, rel_tol=1e-9)
+        assert math.isclose(row["corrected_rmse_mean"], corrected, rel_tol=1e-9)
     noise = mcrt.scalar("SELECT noise_variance FROM reference_images")
     for rmse, corrected in [(m[2], m[3]) for m in raw]:
         assert math.isclose(corrected, rmse * rmse - noise, rel_tol=1e-9, abs_tol=1e-15)
-    for slope in report["slopes"]:
-        points = [(m[1], m[2]) for m in raw if m[0] == slope["algorithm"]]
-        x, y = np.log([p[0] for p in points]), np.log([p[1] for p in points])
-        assert math.isclose(slope["slope"], np.polyfit(x, y, 1)[0], rel_tol=1e-9)
-        assert slope["points"] == 6
-    csv_lines = mcrt.run("report", "tiny", "--format", "csv").stdout.splitlines()
-    assert len(csv_lines) == 7 and csv_lines[0].startswith("algorithm,spp,seeds,rmse_mean")
+    # The slope: fitted per seed over its spp, then the mean and standard error over seeds.
+    for slope in [s for s in report["slopes"] if s["metric"] == "rmse"]:
+        per_seed = []
+        for seed in (0, 1):
+            points = [(m[1], m[2]) for m in raw if m[0] == slope["algorithm"] and m[5] == seed]
+            x, y = np.log([p[0] for p in points]), np.log([p[1] for p in points])
+            per_seed.append(np.polyfit(x, y, 1)[0])
+        assert math.isclose(slope["slope"], statistics.fmean(per_seed), rel_tol=1e-9)
+        assert math.isclose(slope["standard_error"], statistics.stdev(per_seed) / math.sqrt(2),
+                            rel_tol=1e-9)
+        assert slope["seeds"] == 2
+    csv_lines = mcrt.run("report", "tiny", "--format", "csv").stdout.split("\n\n")[0].splitlines()
+    assert len(csv_lines) == 7 and csv_lines[0].startswith("algorithm,sampler,spp,seeds,rmse_mean")
 
 
 def test_independent_sampling_converges_at_the_monte_carlo_rate(mcrt):
@@ -62,7 +68,8 @@ def test_independent_sampling_converges_at_the_monte_carlo_rate(mcrt):
     config = tiny_study(axes={"spp": [1, 4, 16, 64]}, seeds=[0, 1, 2],
                         reference={"spp": 2048, "chunks": 4})
     mcrt.run("run", mcrt.write_config(config), "--no-plots")
-    [slope] = json.loads(mcrt.run("report", "tiny", "--format", "json").stdout)["slopes"]
+    slopes = json.loads(mcrt.run("report", "tiny", "--format", "json").stdout)["slopes"]
+    [slope] = [s for s in slopes if s["metric"] == "corrected_rmse"]
     assert abs(slope["slope"] + 0.5) < 4 * slope["standard_error"] + 0.05, slope
 
 

@@ -5,12 +5,12 @@ browser), the escaping of embedded data, and the verdict section."""
 import base64
 import json
 import zlib
-from dataclasses import dataclass
-from types import SimpleNamespace
-
 import numpy as np
 
 from mcrt.html_report import HALF_MAX, _script_json, _verdict, encode_half_rgb
+from mcrt.measurements import aggregate
+from mcrt.report import Report
+from mcrt.verdict import Outcome
 
 
 def _decode(text: str, shape) -> np.ndarray:
@@ -45,15 +45,10 @@ def test_script_json_cannot_close_its_script_element():
     assert "</" not in text and json.loads(text) == value
 
 
-@dataclass
-class _Outcome:
-    grade: str
-    detail: str
-
-
-def test_verdict_is_shown_as_recorded_or_said_to_be_missing():
-    assert "no verdict recorded" in _verdict(SimpleNamespace())
-    verdict = {"study": "holds", "outcomes": [_Outcome("holds", "slope <b>-0.5</b>")]}
-    shown = _verdict(SimpleNamespace(verdict=verdict))
-    assert "<dt>study</dt><dd>holds</dd>" in shown
-    assert "<li><dl><dt>grade</dt><dd>holds</dd>" in shown and "&lt;b&gt;-0.5" in shown
+def test_verdict_shows_every_expectation_or_says_there_is_none():
+    measurements = aggregate("t", "", [])
+    assert "no verdict: the config has no expectations" in _verdict(Report(measurements))
+    outcome = Outcome(0, "slope", "holds", "slope <b>-0.5</b>", "-0.5", "MC rate")
+    shown = _verdict(Report(measurements, [{"type": "slope"}], [outcome], "holds"))
+    assert "Verdict: <strong>holds</strong>" in shown
+    assert "<td>MC rate</td><td>holds</td><td>slope &lt;b&gt;-0.5&lt;/b&gt;</td>" in shown

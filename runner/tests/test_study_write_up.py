@@ -106,16 +106,36 @@ def test_render_study_write_up_has_verdict_bias_and_plots(tmp_path, renderer):
     run = mcrt(tmp_path, renderer, "run", write(tmp_path, RENDER), "--jobs", "2", "--quiet",
                "--no-html")
     assert run.returncode == 0, run.stderr
+    # `mcrt run` ends with the verdict and each expectation's grade and numbers. 4 seeds cannot
+    # detect 0.5 % of the image mean (the band alone is 32.6 s.e.), so the bias is not settled.
+    ending = run.stdout.rstrip().splitlines()[-3:]
+    assert ending[0] == "verdict: not settled", run.stdout
+    assert ending[1].startswith("  [0] not settled: no bias — ") and "% of the image mean" in \
+        ending[1]
+    assert ending[2].startswith("  [1] holds: NEE helps — rmse of integrator.nee=true lower")
+    csv_blocks = mcrt(tmp_path, renderer, "report", "tiny-render", "--format", "csv").stdout
+    header, first = csv_blocks.splitlines()[:2]
+    assert header.startswith("algorithm,integrator.nee,spp,seeds,rmse_mean,")
+    assert first.startswith("integrator.nee=false,false,1,4,")
+    assert csv_blocks.rstrip().endswith("verdict,,not settled,")
+    per_seed = mcrt(tmp_path, renderer, "report", "tiny-render", "--per-seed", "--format",
+                    "json").stdout
+    assert len(json.loads(per_seed)["per_seed"]) == 3 * 2 * 4
+    page = mcrt(tmp_path, renderer, "report", "tiny-render", "--html", "-o",
+                str(tmp_path / "page")).stdout.strip()
+    text = open(page, encoding="utf-8").read()
+    assert "Verdict: <strong>not settled</strong>" in text and "NEE helps" in text
+    assert '<table id="equal-time"' in text and '<table id="bias"' in text
     results = tmp_path / "write-up"
     written = mcrt(tmp_path, renderer, "write-up", "tiny-render", "--results", str(results))
     assert written.returncode == 0, written.stderr
     report = (results / "tiny-render" / "report.md").read_text()
     summary = json.loads((results / "tiny-render" / "summary.json").read_text())
     for section in ("**Claim.**", "## Expectations", "## Convergence slopes", "## At equal time",
-                    "## Bias of the image level", "## Table", "## Plots", "## Reproduce",
+                    "## Bias of the image level", "## Comparison", "## Plots", "## Reproduce",
                     "## Config", "git commit", "cores"):
         assert section in report, section
-    assert [o["grade"] for o in summary["outcomes"]][1] == "holds"
+    assert [o["grade"] for o in summary["outcomes"]] == ["not settled", "holds"]
     assert (results / "tiny-render" / "tiny-render-rmse-vs-spp.png").is_file()
 
 

@@ -6,32 +6,42 @@ import math
 import numpy as np
 import pytest
 
-from mcrt.measurements import Measurements, Point, fit_line, with_fits
-from mcrt.verdict import HOLDS, NOT, PART, evaluate, expectation_errors, study_verdict
+from mcrt.measurements import Bias, Cell, Estimate, Reference, SeedResult, aggregate
+from mcrt.verdict import (
+    HOLDS,
+    NOT,
+    NOT_SETTLED,
+    PART,
+    evaluate,
+    expectation_errors,
+    study_verdict,
+    t_band,
+)
 
 
-def point(algorithm, spp, rmse, seconds=None, mean_error=0.0, mean_error_se=1.0, seeds=4):
+def seed_result(algorithm, spp, rmse, seconds=None, seed=0, mean_error=math.nan, reference=None):
     seconds = spp * 1e-3 if seconds is None else seconds
-    return Point(algorithm, spp, seeds, rmse, rmse * 0.01, rmse, rmse * rmse, mean_error,
-                 mean_error_se, seconds, 1.0 / (rmse * rmse * seconds))
+    return SeedResult(algorithm, {}, spp, seed, {"rmse": rmse, "corrected_rmse": rmse}, seconds,
+                      mean_error, reference)
 
 
-def power_law(algorithm, slope, scale=1.0, spps=(1, 4, 16, 64, 256), seconds_per_spp=1e-3):
-    return [point(algorithm, spp, scale * spp ** slope, spp * seconds_per_spp) for spp in spps]
+def power_law(algorithm, slope, scale=1.0, spps=(1, 4, 16, 64, 256), seconds_per_spp=1e-3,
+              seed=0):
+    return [seed_result(algorithm, spp, scale * spp ** slope, spp * seconds_per_spp, seed)
+            for spp in spps]
 
 
-def grades(points, *expectations):
-    measurements = with_fits(Measurements("test", points))
+def grades(results, *expectations):
+    measurements = aggregate("test", "", results)
     return [outcome.grade for outcome in evaluate(measurements, list(expectations))]
 
 
 def test_slope_inside_near_and_far_from_its_interval():
-    points = power_law("mc", -0.5) + power_law("noisy", -0.4)
-    # "noisy" gets a residual so its slope has a standard error
-    noisy = [p for p in points if p.algorithm == "noisy"]
-    noisy[1].corrected_rmse *= 1.3
-    noisy[3].corrected_rmse /= 1.3
-    assert grades(points, {"type": "slope", "algorithm": "mc", "within": [-0.55, -0.45]},
+    # "mc": two seeds on the exact line, no spread. "noisy": seeds of slope -0.3 and -0.5, so
+    # the mean -0.4 has a standard error of 0.1 and lies 0.05 (< 2 s.e.) from [-0.55, -0.45].
+    results = (power_law("mc", -0.5) + power_law("mc", -0.5, seed=1)
+               + power_law("noisy", -0.3) + power_law("noisy", -0.5, seed=1))
+    assert grades(results, {"type": "slope", "algorithm": "mc", "within": [-0.55, -0.45]},
                   {"type": "slope", "algorithm": "mc", "within": [-0.45, -0.4]},
                   {"type": "slope", "algorithm": "noisy", "within": [-0.55, -0.45]},
                   ) == [HOLDS, NOT, PART]
@@ -39,7 +49,7 @@ def test_slope_inside_near_and_far_from_its_interval():
 
 def test_compare_counts_the_spp_where_it_holds():
     falling = power_law("a", -0.5, scale=0.5)     # 0.5, 0.25, 0.125 at 1, 4, 16 spp
-    crossing = [point("b", 1, 0.3), point("b", 4, 0.3), point("b", 16, 0.1)]
+    crossing = [seed_result("b", 1, 0.3), seed_result("b", 4, 0.3), seed_result("b", 16, 0.1)]
     e = {"type": "compare", "metric": "rmse", "algorithm": "a", "is": "lower", "than": "b"}
     assert grades(falling + crossing, e, dict(e, spp=[4]), dict(e, spp=[1, 16]),
                   dict(e, **{"is": "higher"})) == [PART, HOLDS, NOT, PART]
@@ -49,7 +59,7 @@ def test_equal_time_reads_fitted_lines_at_common_times():
     # Same error per spp, but "slow" takes 4x the time: at equal time it is 2x worse (slope -1/2).
     fast = power_law("fast", -0.5)
     slow = power_law("slow", -0.5, seconds_per_spp=4e-3)
-    measurements = with_fits(Measurements("t", fast + slow))
+    measurements = aggregate("t", "", fast + slow)
     [outcome] = evaluate(measurements, [{"type": "equal_time", "algorithm": "fast", "is": "lower",
                                          "than": "slow"}])
     assert outcome.grade == HOLDS
@@ -64,23 +74,70 @@ def test_best_by_efficiency_and_at_equal_time():
                   {"type": "best", "metric": "rmse", "algorithm": "two"}) == [HOLDS, HOLDS, HOLDS]
 
 
+def bias_cell(algorithm, spp, mean_error, standard_error, seeds=4, image_mean=1000.0):
+    """A cell with a given bias; the image mean of 1000 makes any bias here detectable."""
+    return Cell(algorithm, {}, spp, seeds, {"rmse": Estimate(1.0, 0.01)}, 1.0, 1.0,
+                Bias(mean_error, standard_error, image_mean))
+
+
+def bias_grades(cells, *expectations):
+    measurements = aggregate("test", "", [])
+    measurements.cells = cells
+    return [outcome.grade for outcome in evaluate(measurements, list(expectations))]
+
+
 def test_unbiased_counts_points_within_their_standard_errors():
     # 4 seeds: the 2-sigma band widens to Student's t with 3 dof, 4.30; 3 sigma to 9.22.
-    points = [point("p=0.1", 16, 1.0, mean_error=1.0, mean_error_se=0.2),
-              point("p=0.5", 16, 1.0, mean_error=0.1, mean_error_se=0.2),
-              point("p=0.5", 64, 1.0, mean_error=-0.1, mean_error_se=0.2)]
+    cells = [bias_cell("p=0.1", 16, 1.0, 0.2), bias_cell("p=0.5", 16, 0.1, 0.2),
+             bias_cell("p=0.5", 64, -0.1, 0.2)]
     e = {"type": "unbiased", "algorithms": "p=*", "within_se": 2}
-    assert grades(points, e, dict(e, algorithms="p=0.5"), dict(e, within_se=3)) == [PART, HOLDS,
-                                                                                    HOLDS]
+    assert bias_grades(cells, e, dict(e, algorithms="p=0.5"), dict(e, within_se=3)) == [
+        PART, HOLDS, HOLDS]
 
 
 def test_unbiased_band_follows_the_number_of_seeds():
     # 5 standard errors: noise with 4 seeds (t, 3 dof: band 32.6 at 4 sigma), a bias with 1000.
+    # With 4 seeds the test could detect only 0.2 x 40.6 = 8.1 of the mean level of 1000:
+    # 0.81 % > the 0.5 % allowed by default, so passing the band settles nothing.
     e = {"type": "unbiased", "algorithms": "p=*", "within_se": 4}
-    few = point("p=0.5", 16, 1.0, mean_error=1.0, mean_error_se=0.2, seeds=4)
-    many = point("p=0.5", 16, 1.0, mean_error=1.0, mean_error_se=0.2, seeds=1000)
-    assert grades([few], e) == [HOLDS]
-    assert grades([many], e) == [NOT]
+    few = bias_cell("p=0.5", 16, 1.0, 0.2, seeds=4)
+    many = bias_cell("p=0.5", 16, 1.0, 0.2, seeds=1000)
+    assert bias_grades([few], e) == [NOT_SETTLED]
+    assert bias_grades([few], dict(e, max_bias_percent=1.0)) == [HOLDS]
+    assert bias_grades([many], e) == [NOT]
+
+
+def planted_bias_results(seeds: int, bias_percent: float) -> list[SeedResult]:
+    """Per-seed level errors of a 64x64-like render whose image mean is 0.4: a planted bias of
+    bias_percent of the mean plus seed noise of 0.2 % of the mean (fixed seed), measured
+    against a reference whose own level noise is 0.05 % of the mean."""
+    image_mean, pixels = 0.4, 4096
+    reference = Reference("ref.exr", (0.0005 * image_mean) ** 2 * pixels, pixels, image_mean)
+    noise = np.random.default_rng(2024).normal(0.0, 0.002 * image_mean, seeds)
+    return [seed_result("p", 16, 0.1, seed=seed, reference=reference,
+                        mean_error=bias_percent / 100 * image_mean + float(noise[seed]))
+            for seed in range(seeds)]
+
+
+def test_a_planted_one_percent_bias_is_caught_at_16_seeds_and_unsettled_at_4():
+    # At 16 seeds the standard error is sqrt(0.2²/16 + 0.05²) = 0.071 % of the mean, so the
+    # smallest bias detected with 80 % power at 4 sigma (6.57 s.e., noncentral t, 15 dof) is
+    # 0.47 % <= 0.5 %: an unbiased render is settled, and 1 % (14 s.e., band 5.48) is caught.
+    e = {"type": "unbiased", "algorithms": "*", "within_se": 4, "power": 0.8,
+         "max_bias_percent": 0.5}
+    assert grades(planted_bias_results(16, 1.0), e) == [NOT]
+    assert grades(planted_bias_results(16, 0.0), e) == [HOLDS]
+    # At 4 seeds the band is 32.6 s.e.: the 1 % bias passes it, but the check could only have
+    # seen ~4 % of the mean, so it says so instead of "holds".
+    assert grades(planted_bias_results(4, 1.0), e) == [NOT_SETTLED]
+    assert grades(planted_bias_results(4, 0.0), e) == [NOT_SETTLED]
+
+
+def test_detectable_bias_is_stated_in_percent_of_the_image_mean():
+    measurements = aggregate("t", "", planted_bias_results(16, 0.0))
+    [outcome] = evaluate(measurements, [{"type": "unbiased", "algorithms": "*", "within_se": 4}])
+    assert "80% power: 0.47..0.47 % of the image mean" in outcome.detail, outcome.detail
+    assert "tolerates 0.5 %: settled at 1 of 1" in outcome.detail
 
 
 def test_study_verdict_combines_grades():
@@ -88,6 +145,8 @@ def test_study_verdict_combines_grades():
     assert study_verdict([_outcome(HOLDS), _outcome(NOT)]) == PART
     assert study_verdict([_outcome(PART)]) == PART
     assert study_verdict([_outcome(NOT), _outcome(NOT)]) == NOT
+    assert study_verdict([_outcome(HOLDS), _outcome(NOT_SETTLED)]) == NOT_SETTLED
+    assert study_verdict([_outcome(NOT_SETTLED), _outcome(NOT)]) == PART
     with pytest.raises(ValueError):
         study_verdict([])
 
@@ -99,14 +158,21 @@ def _outcome(grade):
 
 
 def test_slope_fit_on_simulated_monte_carlo_is_minus_one_half():
-    """RMSE over 400 replicates of the mean of N uniform numbers, N = 4..4096 (fixed seed): the
-    fitted slope is within 3 of its standard errors of -1/2."""
+    """Per seed, RMSE over 100 replicates of the mean of N uniform numbers, N = 4..4096, the
+    N-sample means nested like a render's samples (fixed seed); 16 seeds: the mean of the
+    per-seed slopes is within the 3-sigma-equivalent Student's t band (15 dof: 3.9) of its
+    standard errors of -1/2."""
     rng = np.random.default_rng(7)
     counts = [4, 16, 64, 256, 1024, 4096]
-    rmse = [math.sqrt(np.mean((rng.random((400, n)).mean(axis=1) - 0.5) ** 2)) for n in counts]
-    line = fit_line(counts, rmse)
-    assert abs(line.slope + 0.5) < 3 * line.standard_error, (line.slope, line.standard_error)
-    assert line.standard_error < 0.05
+    results = []
+    for seed in range(16):
+        draws = rng.random((100, counts[-1]))
+        rmse = [math.sqrt(np.mean((draws[:, :n].mean(axis=1) - 0.5) ** 2)) for n in counts]
+        results += [seed_result("mc", n, value, seed=seed)
+                    for n, value in zip(counts, rmse, strict=True)]
+    slope = aggregate("t", "", results).slopes[("mc", "corrected_rmse")]
+    assert abs(slope.slope + 0.5) < t_band(3, 15) * slope.standard_error, slope
+    assert slope.standard_error < 0.05
 
 
 def test_bad_expectations_are_named_by_key_path():
@@ -116,7 +182,8 @@ def test_bad_expectations_are_named_by_key_path():
         {"type": "compare", "metric": "speed", "algorithm": "sampler=independent", "is": "less",
          "than": "sampler=stratified", "colour": 1},
         {"type": "best"},
-        {"type": "unbiased", "algorithms": "variant=*", "within_se": 0},
+        {"type": "unbiased", "algorithms": "variant=*", "within_se": 0, "power": 1.5,
+         "max_bias_percent": -1},
         {"type": "magic"},
     ], labels)
     expected = ["expectations[0].within: expected [low, high] with low < high",
@@ -127,6 +194,8 @@ def test_bad_expectations_are_named_by_key_path():
                 "expectations[2].algorithm: required",
                 "expectations[2].metric: required",
                 "expectations[3].within_se: expected a number",
+                "expectations[3].max_bias_percent: expected a percentage > 0",
+                "expectations[3].power: expected a probability between 0 and 1",
                 "expectations[3].algorithms: 'variant=*' matches no algorithm",
                 "expectations[4].type: expected one of"]
     for prefix in expected:
