@@ -81,7 +81,7 @@ class Bias:
 
     @property
     def percent_of_image(self) -> float:
-        return 100.0 * self.mean_error / self.image_mean
+        return 100.0 * self.mean_error / self.image_mean if self.image_mean > 0 else math.nan
 
 
 @dataclass

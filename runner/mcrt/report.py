@@ -156,8 +156,8 @@ def expectation_table(report: Report) -> Table:
     columns = [Column("#", "index"), Column("expectation", "expectation"),
                Column("grade", "grade"), Column("the numbers", "detail")]
     return Table("expectations", "Expectations",
-                 f"Verdict: {report.verdict}, computed by runner/mcrt/verdict.py from the "
-                 "config's expectations.", columns,
+                 "Each of the config's expectations graded by runner/mcrt/verdict.py, with "
+                 "the numbers it rests on.", columns,
                  [[o.index, o.why or o.kind, o.grade, o.detail] for o in report.outcomes])
 
 

@@ -261,9 +261,10 @@ def check_bias(cell: Cell, within_se: float, power: float) -> BiasCheck:
     bias = cell.bias
     band = t_band(within_se, cell.seeds - 1)
     score = abs(bias.mean_error) / bias.standard_error if bias.standard_error > 0 else math.inf
-    detectable = (100.0 * detectable_shift(band, cell.seeds - 1, power) * bias.standard_error
-                  / bias.image_mean)
-    return BiasCheck(cell, score, band, detectable if math.isfinite(detectable) else math.inf)
+    shift = detectable_shift(band, cell.seeds - 1, power) * bias.standard_error
+    # A black or unreadable reference has no mean to scale by: nothing can be settled.
+    detectable = 100.0 * shift / bias.image_mean if bias.image_mean > 0 else math.inf
+    return BiasCheck(cell, score, band, detectable)
 
 
 def _unbiased(measurements: Measurements, e: dict) -> tuple[str, str, str]:

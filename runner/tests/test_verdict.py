@@ -107,6 +107,13 @@ def test_unbiased_band_follows_the_number_of_seeds():
     assert bias_grades([many], e) == [NOT]
 
 
+def test_a_black_or_unreadable_reference_leaves_the_bias_unsettled():
+    e = {"type": "unbiased", "algorithms": "*", "within_se": 4}
+    for image_mean in (0.0, math.nan):
+        cell = bias_cell("p", 16, 0.0, 1e-6, seeds=16, image_mean=image_mean)
+        assert bias_grades([cell], e) == [NOT_SETTLED]
+
+
 def planted_bias_results(seeds: int, bias_percent: float) -> list[SeedResult]:
     """Per-seed level errors of a 64x64-like render whose image mean is 0.4: a planted bias of
     bias_percent of the mean plus seed noise of 0.2 % of the mean (fixed seed), measured
