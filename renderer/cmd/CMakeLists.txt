@@ -1,6 +1,7 @@
 # The mcrt-render executable: main dispatches to one command per file.
 add_executable(mcrt-render
   bench_command.cpp
+  canonical_command.cpp
   compare_command.cpp
   main.cpp
   render_command.cpp

@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "cmd/bench_command.h"
+#include "cmd/canonical_command.h"
 #include "cmd/compare_command.h"
 #include "cmd/render_command.h"
 #include "cmd/sampling_commands.h"
@@ -19,6 +20,7 @@ using Command = int (*)(const std::vector<std::string>&);
 const std::map<std::string, std::pair<Command, const char*>>& commands() {
   static const std::map<std::string, std::pair<Command, const char*>> table = {
       {"render", {mcrt::render_command, "render JOB.json|-      render one job (the default command)"}},
+      {"canonical", {mcrt::canonical_command, "canonical JOB.json|-   the job with every default filled in (or an array of jobs)"}},
       {"compare", {mcrt::compare_command, "compare A.exr REF.exr  RMSE, relative MSE and MAE of A against REF"}},
       {"samples", {mcrt::samples_command, "samples --sampler S ...  print a sampler's points as CSV"}},
       {"discrepancy", {mcrt::discrepancy_command, "discrepancy --sampler S ...  star and L2-star discrepancy"}},

@@ -1,9 +1,7 @@
 #include "cmd/render_command.h"
 
 #include <chrono>
-#include <fstream>
 #include <iostream>
-#include <iterator>
 #include <thread>
 
 #include "cmd/result_line.h"
@@ -20,22 +18,6 @@ namespace {
 using Clock = std::chrono::steady_clock;
 
 double seconds_since(Clock::time_point start) { return std::chrono::duration<double>(Clock::now() - start).count(); }
-
-nlohmann::json read_job_json(const std::string& source) {
-  std::string text;
-  if (source == "-") {
-    text.assign(std::istreambuf_iterator<char>(std::cin), std::istreambuf_iterator<char>());
-  } else {
-    std::ifstream file(source, std::ios::binary);
-    if (!file) throw InputError(source, "cannot read the job file");
-    text.assign(std::istreambuf_iterator<char>(file), std::istreambuf_iterator<char>());
-  }
-  try {
-    return nlohmann::json::parse(text);
-  } catch (const nlohmann::json::parse_error& error) {
-    throw InputError(source == "-" ? "stdin" : source, std::string("invalid JSON: ") + error.what());
-  }
-}
 
 // Everything that can be checked before rendering: the job, the scene, the camera, the reference.
 struct PreparedJob {

@@ -1,6 +1,9 @@
 #include "render/job.h"
 
 #include <cstdio>
+#include <iostream>
+#include <fstream>
+#include <iterator>
 
 #include "samplers/sampler.h"
 #include "util/hash.h"
@@ -157,6 +160,22 @@ std::string hash_of(const nlohmann::json& canonical) {
 
 }  // namespace
 
+nlohmann::json read_job_json(const std::string& source) {
+  std::string text;
+  if (source == "-") {
+    text.assign(std::istreambuf_iterator<char>(std::cin), std::istreambuf_iterator<char>());
+  } else {
+    std::ifstream file(source, std::ios::binary);
+    if (!file) throw InputError(source, "cannot read the job file");
+    text.assign(std::istreambuf_iterator<char>(file), std::istreambuf_iterator<char>());
+  }
+  try {
+    return nlohmann::json::parse(text);
+  } catch (const nlohmann::json::parse_error& error) {
+    throw InputError(source == "-" ? "stdin" : source, std::string("invalid JSON: ") + error.what());
+  }
+}
+
 Job parse_job(const nlohmann::json& job_json) {
   JsonReader reader(job_json, "");
   Job job;
@@ -166,7 +185,8 @@ Job parse_job(const nlohmann::json& job_json) {
   job.spp = static_cast<uint32_t>(reader.integer("spp", job.spp, 1, kMaxSpp));
   job.seed = static_cast<uint64_t>(reader.integer("seed", 0, 0));
   job.threads = static_cast<uint32_t>(reader.integer("threads", 0, 0, 1024));
-  if (const nlohmann::json& sampler = reader.value("sampler"); !sampler.is_null()) job.sampler = sampler;
+  if (const nlohmann::json& sampler = reader.value("sampler"); !sampler.is_null())
+    job.sampler = canonical_sampler(sampler, "sampler");
   const nlohmann::json& adaptive = reader.value("adaptive");
   if (!adaptive.is_null()) {
     JsonReader ar(adaptive, "adaptive");

@@ -62,13 +62,17 @@ struct Job {
   OutputSettings output;
   std::optional<std::filesystem::path> reference;
 
-  // The job with every default filled in, keys sorted; `hash` covers all of it except
-  // threads, output and reference, which do not change the image.
+  // The job with every default filled in (the sampler's too), keys sorted: two jobs that
+  // render the same image have the same canonical form (`mcrt-render canonical` prints it).
+  // `hash` covers all of it except threads, output and reference, which do not change the image.
   nlohmann::json canonical;
   std::string hash;
 };
 
 // Validates and fills in defaults; throws InputError naming the first offending key.
 Job parse_job(const nlohmann::json& job_json);
+
+// The JSON text of a job file, or of stdin for "-"; InputError if unreadable or not JSON.
+nlohmann::json read_job_json(const std::string& source);
 
 }  // namespace mcrt

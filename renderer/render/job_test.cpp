@@ -45,6 +45,18 @@ TEST(ParseJob, HashIgnoresThreadsAndOutputsButNotTheImage) {
   EXPECT_EQ(parse_job({{"scene", kScene}, {"spp", 16}}).hash, base);
 }
 
+TEST(ParseJob, SamplerDefaultsAreFilledSoOneRenderHasOneCanonicalForm) {
+  const Job implicit = parse_job(with("sampler", {{"type", "sobol"}}));
+  const Job explicit_owen = parse_job(with("sampler", {{"type", "sobol"}, {"randomize", "owen"}}));
+  EXPECT_EQ(implicit.canonical, explicit_owen.canonical);
+  EXPECT_EQ(implicit.hash, explicit_owen.hash);
+  EXPECT_EQ(implicit.canonical["sampler"]["randomize"], "owen");
+  EXPECT_NE(parse_job(with("sampler", {{"type", "sobol"}, {"randomize", "none"}})).hash, implicit.hash);
+  EXPECT_EQ(parse_job(with("sampler", {{"type", "halton"}})).canonical["sampler"]["randomize"], "owen");
+  // The canonical form is a fixed point: parsing it again gives it back.
+  EXPECT_EQ(parse_job(implicit.canonical).canonical, implicit.canonical);
+}
+
 TEST(ParseJob, RejectsBadInputNamingTheKey) {
   EXPECT_EQ(rejected_at({{"spp", 4}}), "scene");
   EXPECT_EQ(rejected_at(with("bogus", 1)), "bogus");

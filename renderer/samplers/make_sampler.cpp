@@ -32,18 +32,6 @@ namespace {
 template <typename Value>
 using Choices = std::vector<std::pair<std::string, Value>>;
 
-template <typename Value>
-Value read_choice(JsonReader& reader, const std::string& key, const Choices<Value>& choices,
-                  const std::string& fallback) {
-  std::vector<std::string> names;
-  for (const auto& choice : choices) names.push_back(choice.first);
-  const std::string name = reader.choice(key, fallback, names);
-  for (const auto& [choice_name, value] : choices) {
-    if (choice_name == name) return value;
-  }
-  return choices.front().second;  // unreachable: choice() accepted one of the names
-}
-
 enum class SamplerType { independent, stratified, latin_hypercube, halton, hammersley, sobol, zsobol };
 
 const Choices<SamplerType> kSamplerTypes = {
@@ -62,42 +50,65 @@ const Choices<SobolRandomization> kSobolRandomizations = {
     {"xor-shift", SobolRandomization::xor_shift},
     {"owen", SobolRandomization::owen}};
 
+template <typename Value>
+std::vector<std::string> names_of(const Choices<Value>& choices) {
+  std::vector<std::string> names;
+  for (const auto& choice : choices) names.push_back(choice.first);
+  return names;
+}
+
+template <typename Value>
+Value value_of(const Choices<Value>& choices, const std::string& name) {
+  for (const auto& [choice_name, value] : choices) {
+    if (choice_name == name) return value;
+  }
+  return choices.front().second;  // unreachable: the name was validated by canonical_sampler
+}
+
 }  // namespace
+
+nlohmann::json canonical_sampler(const nlohmann::json& spec, const std::string& key_path) {
+  JsonReader reader(spec, key_path);
+  const std::string type = reader.choice("type", "independent", names_of(kSamplerTypes));
+  nlohmann::json canonical = {{"type", type}};
+  switch (value_of(kSamplerTypes, type)) {
+    case SamplerType::halton:
+    case SamplerType::hammersley:
+      canonical["randomize"] = reader.choice("randomize", "owen", names_of(kDigitRandomizations));
+      break;
+    case SamplerType::sobol:
+      canonical["randomize"] = reader.choice("randomize", "owen", names_of(kSobolRandomizations));
+      break;
+    default:
+      break;
+  }
+  reader.finish();
+  return canonical;
+}
 
 std::unique_ptr<Sampler> make_sampler(const nlohmann::json& spec, const std::string& key_path,
                                       uint32_t samples_per_pixel, uint64_t seed) {
   if (samples_per_pixel == 0) throw InputError("spp", "at least 1 sample per pixel");
-  JsonReader reader(spec, key_path);
-  const SamplerType type = read_choice(reader, "type", kSamplerTypes, "independent");
-  std::unique_ptr<Sampler> sampler;
-  switch (type) {
+  const nlohmann::json canonical = canonical_sampler(spec, key_path);
+  const std::string randomize = canonical.value("randomize", "");
+  switch (value_of(kSamplerTypes, canonical["type"].get<std::string>())) {
     case SamplerType::independent:
-      sampler = std::make_unique<IndependentSampler>(seed);
-      break;
+      return std::make_unique<IndependentSampler>(seed);
     case SamplerType::stratified:
-      sampler = std::make_unique<StratifiedSampler>(samples_per_pixel, seed);
-      break;
+      return std::make_unique<StratifiedSampler>(samples_per_pixel, seed);
     case SamplerType::latin_hypercube:
-      sampler = std::make_unique<LatinHypercubeSampler>(samples_per_pixel, seed);
-      break;
+      return std::make_unique<LatinHypercubeSampler>(samples_per_pixel, seed);
     case SamplerType::halton:
-      sampler = std::make_unique<HaltonSampler>(
-          read_choice(reader, "randomize", kDigitRandomizations, "owen"), seed);
-      break;
+      return std::make_unique<HaltonSampler>(value_of(kDigitRandomizations, randomize), seed);
     case SamplerType::hammersley:
-      sampler = std::make_unique<HammersleySampler>(
-          read_choice(reader, "randomize", kDigitRandomizations, "owen"), samples_per_pixel, seed);
-      break;
+      return std::make_unique<HammersleySampler>(value_of(kDigitRandomizations, randomize),
+                                                 samples_per_pixel, seed);
     case SamplerType::sobol:
-      sampler = std::make_unique<SobolSampler>(
-          read_choice(reader, "randomize", kSobolRandomizations, "owen"), seed);
-      break;
+      return std::make_unique<SobolSampler>(value_of(kSobolRandomizations, randomize), seed);
     case SamplerType::zsobol:
-      sampler = std::make_unique<ZSobolSampler>(samples_per_pixel, seed);
-      break;
+      return std::make_unique<ZSobolSampler>(samples_per_pixel, seed);
   }
-  reader.finish();
-  return sampler;
+  return nullptr;  // unreachable: every type is handled above
 }
 
 }  // namespace mcrt

@@ -42,4 +42,9 @@ class Sampler {
 std::unique_ptr<Sampler> make_sampler(const nlohmann::json& spec, const std::string& key_path,
                                       uint32_t samples_per_pixel, uint64_t seed);
 
+// The sampler object with every default filled in ({"type": "sobol"} ->
+// {"type": "sobol", "randomize": "owen"}): two specs that build the same sampler give the same
+// object. Validates like make_sampler (InputError naming the key path).
+nlohmann::json canonical_sampler(const nlohmann::json& spec, const std::string& key_path);
+
 }  // namespace mcrt

@@ -1,7 +1,9 @@
-"""Canonical JSON and the hashes built on it: one place owns how a job becomes an identity."""
+"""Canonical JSON and the hashes built on it: one place owns how a job becomes an identity,
+starting from the renderer's canonical form of the job."""
 
 import hashlib
 import json
+import subprocess
 
 
 def canonical_json(value) -> str:
@@ -64,3 +66,31 @@ def deep_merge(base: dict, overlay: dict) -> dict:
         else:
             merged[key] = json.loads(json.dumps(value))
     return merged
+
+
+# Keys of a canonical job that do not change the image (the renderer's job_hash leaves them out
+# too); the runner sets them per render, so they are no part of a job's identity.
+RENDER_ONLY_KEYS = ("threads", "output", "reference")
+
+
+def renderer_canonicalizer(renderer: str):
+    """jobs -> `mcrt-render canonical` of each (None for an invalid one), in one process: the
+    renderer owns every default, so the runner never restates them."""
+
+    def canonicalize(jobs: list[dict]) -> list[dict | None]:
+        if not jobs:
+            return []
+        completed = subprocess.run([renderer, "canonical", "-"], input=json.dumps(jobs),
+                                   capture_output=True, text=True, timeout=120, check=False)
+        try:
+            canonical = json.loads(completed.stdout.strip().splitlines()[-1])
+        except (IndexError, json.JSONDecodeError):
+            canonical = None
+        if completed.returncode not in (0, 2) or not isinstance(canonical, list) or len(
+                canonical) != len(jobs):
+            raise RuntimeError(f"{renderer} canonical failed (exit {completed.returncode}): "
+                               f"{completed.stderr.strip()[-300:]}")
+        return [None if job is None else {key: value for key, value in job.items()
+                                          if key not in RENDER_ONLY_KEYS} for job in canonical]
+
+    return canonicalize

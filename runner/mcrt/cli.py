@@ -6,6 +6,7 @@ import sqlite3
 import sys
 from pathlib import Path
 
+from .canonical import renderer_canonicalizer
 from .config import ConfigError, load_study
 from .integrate_study import is_integration_config
 from .paths import (DEFAULT_DB, ResultsFolder, ResultsUnwritable, find_renderer, renderer_version,
@@ -27,7 +28,7 @@ def _load_plan(args):
         _fail(args.config, error.errors)
     except FileNotFoundError as error:
         _fail("renderer", [str(error)])
-    plan = plan_study(study, renderer_version(renderer))
+    plan = plan_study(study, renderer_version(renderer), renderer_canonicalizer(str(renderer)))
     labels = sorted({planned.algorithm for planned, _, _ in plan.jobs})
     errors = expectation_errors(study.raw.get("expectations"), labels)
     errors += check_jobs_with_renderer(plan, str(renderer), args.jobs or os.cpu_count() or 1)

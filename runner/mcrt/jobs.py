@@ -1,17 +1,23 @@
 """A study expanded into jobs: base_job, then one variant, then one value per axis, then a seed.
 
-Job identity (docs/config.md#identity) is the digest of the job's canonical JSON as the config
-composes it (defaults are the renderer's and are not filled in), with the scene path replaced by
+Every job is canonicalized by the renderer (`mcrt-render canonical`, which owns the defaults)
+before anything is derived from it, so two spellings of one render are one job. Job identity
+(docs/config.md#identity) is the digest of that canonical JSON with the scene path replaced by
 the scene's content digest, plus the renderer version and the reference it is measured against.
+Algorithm labels name the canonical values, showing only what differs from the defaults.
 """
 
 import copy
 import itertools
 import json
+from collections.abc import Callable
 from dataclasses import dataclass
 
 from .canonical import deep_merge, digest, flatten, get_path, set_path
 from .config import Study, resolve_scene
+
+# jobs -> their canonical forms (None for an invalid job), e.g. canonical.renderer_canonicalizer
+Canonicalizer = Callable[[list[dict]], list[dict | None]]
 
 
 @dataclass(frozen=True)
@@ -31,11 +37,14 @@ def job_identity(job: dict, scene_digest: str, renderer_version: str,
                    "reference": reference_identity})
 
 
-def describe_value(value) -> str:
-    """Short text for a value in an algorithm label: {"type": "sobol", "randomize": "owen"}
-    -> sobol(randomize=owen)."""
+def describe_value(value, default=None) -> str:
+    """Short text for a value in an algorithm label: {"type": "sobol", "randomize": "none"}
+    -> sobol(randomize=none). With `default` (the same object with only the defaults), keys
+    equal to the default are left out: {"type": "sobol", "randomize": "owen"} -> sobol."""
     if isinstance(value, dict):
-        rest = ",".join(f"{k}={describe_value(v)}" for k, v in sorted(value.items()) if k != "type")
+        default = default if isinstance(default, dict) else {}
+        rest = ",".join(f"{k}={describe_value(v)}" for k, v in sorted(value.items())
+                        if k != "type" and (k not in default or default[k] != v))
         head = str(value.get("type", ""))
         return f"{head}({rest})" if head and rest else head or f"({rest})"
     if isinstance(value, str):
@@ -43,19 +52,27 @@ def describe_value(value) -> str:
     return json.dumps(value)
 
 
-def algorithm_label(study: Study, job: dict, variant: str | None) -> str:
+def _default_probe(job: dict, key: str) -> dict:
+    """The job with the object at `key` reduced to its type: canonicalized, it shows the
+    defaults the object's other keys are compared with in its label."""
+    value = get_path(job, key)
+    probe = copy.deepcopy(job)
+    set_path(probe, key, {"type": value["type"]} if "type" in value else {})
+    return probe
+
+
+def _label(study: Study, job: dict, defaults: dict, variant: str | None) -> str:
     parts = []
     for key in study.algorithm_keys:
         if key == "variant":
             parts.append(f"variant={variant}")
         else:
-            parts.append(f"{key}={describe_value(get_path(job, key, 'default'))}")
+            parts.append(f"{key}={describe_value(get_path(job, key, 'default'), defaults.get(key))}")
     return " ".join(parts) or "all"
 
 
-def expand_jobs(study: Study) -> list[PlannedJob]:
-    """Every job of the study, in a stable order (variant, axes in config order, seed)."""
-    planned = []
+def _composed_jobs(study: Study):
+    """(job without seed, variant name, provenance) for every variant x axis choice."""
     axis_paths = list(study.axes)
     scene = str(resolve_scene(study.path, study.base_job["scene"]).resolve())
     for variant_index, variant in enumerate(study.variants or [None]):
@@ -69,10 +86,30 @@ def expand_jobs(study: Study) -> list[PlannedJob]:
             for path, (index, value) in zip(axis_paths, choice, strict=True):
                 set_path(job, path, copy.deepcopy(value))
                 provenance[path] = f"axes.{path}[{index}]"
-            label = algorithm_label(study, job, variant and variant["name"])
-            for seed in study.seeds:
-                planned.append(PlannedJob(dict(job, seed=seed), variant and variant["name"],
-                                          label, job["spp"], seed, provenance))
+            yield job, variant and variant["name"], provenance
+
+
+def expand_jobs(study: Study, canonicalize: Canonicalizer) -> list[PlannedJob]:
+    """Every job of the study, canonical, in a stable order (variant, axes in config order,
+    seed). A job the renderer finds invalid stays as composed (the job check then names the
+    config key). One canonicalize call for all jobs and label defaults."""
+    composed = list(_composed_jobs(study))
+    object_keys = [key for key in study.algorithm_keys if key != "variant"]
+    probes = [(index, key, _default_probe(job, key)) for index, (job, _, _) in enumerate(composed)
+              for key in object_keys if isinstance(get_path(job, key), dict)]
+    canonical = canonicalize([job for job, _, _ in composed] + [probe for _, _, probe in probes])
+    defaults: list[dict] = [{} for _ in composed]
+    for (index, key, _), probe in zip(probes, canonical[len(composed):], strict=True):
+        if probe is not None:
+            defaults[index][key] = get_path(probe, key)
+    planned = []
+    for (job, variant, provenance), canonical_job, job_defaults in zip(
+            composed, canonical[:len(composed)], defaults, strict=True):
+        job = canonical_job or job
+        label = _label(study, job, job_defaults, variant)
+        for seed in study.seeds:
+            planned.append(PlannedJob(dict(job, seed=seed), variant, label, job["spp"], seed,
+                                      provenance))
     return planned
 
 

@@ -7,7 +7,7 @@ import sqlite3
 import sys
 import time
 from collections import deque
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 
 import numpy as np
@@ -15,8 +15,8 @@ from tqdm import tqdm
 
 from . import exr
 from .canonical import file_checksum
-from .config import Study
-from .jobs import PlannedJob, expand_jobs, job_identity
+from .config import ReferenceRecipe, Study, resolve_scene
+from .jobs import Canonicalizer, PlannedJob, expand_jobs, job_identity
 from .paths import ResultsFolder, ResultsUnwritable, publish_bytes
 from .references import ReferencePlan, merge_chunks, plan_reference
 from .store import Store, runner_token
@@ -45,12 +45,22 @@ class PlannedStudy:
     reference_ids: dict[str, int] = field(default_factory=dict)  # identity -> reference_images.id
 
 
-def plan_study(study: Study, renderer_version: str) -> PlannedStudy:
+def _canonical_recipe(study: Study, canonicalize: Canonicalizer) -> ReferenceRecipe:
+    """The reference recipe with its sampler canonical, so its spelling is no part of the
+    reference's identity either."""
+    probe = {"scene": str(resolve_scene(study.path, study.base_job["scene"]).resolve()),
+             "sampler": study.reference.sampler}
+    canonical = canonicalize([probe])[0]
+    return replace(study.reference, sampler=canonical["sampler"]) if canonical else study.reference
+
+
+def plan_study(study: Study, renderer_version: str, canonicalize: Canonicalizer) -> PlannedStudy:
     scene_digest = study.scene.digest
     jobs, references, seen = [], {}, set()
-    expanded = expand_jobs(study)
+    expanded = expand_jobs(study, canonicalize)
+    recipe = _canonical_recipe(study, canonicalize)
     for planned in expanded:
-        reference = plan_reference(planned.job, scene_digest, study.reference, renderer_version)
+        reference = plan_reference(planned.job, scene_digest, recipe, renderer_version)
         references.setdefault(reference.identity, reference)
         identity = job_identity(planned.job, scene_digest, renderer_version, reference.identity)
         if identity not in seen:

@@ -16,3 +16,14 @@ def write_config(tmp_path):
         return path
 
     return write
+
+
+@pytest.fixture(scope="session")
+def renderer() -> str:
+    """The built mcrt-render ($MCRT_RENDER or build/bin): the runner asks it for every default."""
+    from mcrt.paths import find_renderer
+
+    try:
+        return str(find_renderer(None))
+    except FileNotFoundError as error:
+        pytest.skip(str(error))

@@ -80,5 +80,11 @@ def test_config_key_path_maps_renderer_errors_back():
 
 def test_describe_value():
     assert describe_value({"type": "sobol", "randomize": "owen"}) == "sobol(randomize=owen)"
+    # Keys equal to the defaults are left out, so a label names only what was chosen.
+    owen = {"type": "sobol", "randomize": "owen"}
+    assert describe_value(owen, owen) == "sobol"
+    assert describe_value({"type": "sobol", "randomize": "none"}, owen) == "sobol(randomize=none)"
+    roulette = {"mode": "throughput", "p": 0.8, "start_depth": 3}
+    assert describe_value(dict(roulette, mode="fixed", p=0.5), roulette) == "(mode=fixed,p=0.5)"
     assert describe_value({"type": "independent"}) == "independent"
     assert describe_value(False) == "false"

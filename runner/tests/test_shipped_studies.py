@@ -7,6 +7,7 @@ import subprocess
 
 import pytest
 
+from mcrt.canonical import renderer_canonicalizer
 from mcrt.config import load_study
 from mcrt.integrate_study import is_integration_config, parse_integration_study
 from mcrt.jobs import expand_jobs
@@ -18,14 +19,15 @@ CONFIGS = sorted((REPO_ROOT / "configs" / "studies").glob("*.json")) + [
 
 
 @pytest.mark.parametrize("path", CONFIGS, ids=lambda path: path.stem)
-def test_shipped_study_is_valid_and_judged(path):
+def test_shipped_study_is_valid_and_judged(path, renderer):
     if is_integration_config(path):
         study, errors = parse_integration_study(json.loads(path.read_text()), path)
         assert errors == []
         assert len(study.raw["seeds"]) >= 4 and study.raw["trials"] >= 2
     else:
         study = load_study(path)
-        labels = sorted({planned.algorithm for planned in expand_jobs(study)})
+        canonicalize = renderer_canonicalizer(renderer)
+        labels = sorted({planned.algorithm for planned in expand_jobs(study, canonicalize)})
         assert expectation_errors(study.raw["expectations"], labels) == []
         assert study.reference.spp >= 4096
         assert len(study.seeds) >= 4
