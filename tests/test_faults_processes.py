@@ -188,5 +188,5 @@ def test_an_integration_worker_with_another_renderer_version_files_nothing(mcrt,
     assert mismatched.stderr.count(f"the worker's mcrt-render is version 0.0.1-other, the plan "
                                    f"is for {version}") == 2, mismatched.stderr
     assert mcrt.scalar("SELECT COUNT(*) FROM integration_results") == 0
-    mcrt.run("run", path)   # the real renderer
+    mcrt.run("run", path, "--retry")   # the real renderer
     assert mcrt.scalar("SELECT COUNT(*) FROM integration_results") == 2

@@ -7,11 +7,15 @@ import sys
 from pathlib import Path
 
 from .canonical import renderer_canonicalizer
-from .config import ConfigError, load_study
-from .integrate_study import is_integration_config
-from .paths import (DEFAULT_DB, ResultsFolder, ResultsUnwritable, find_renderer, renderer_version,
-                    report_files_unwritable)
-from .verdict import expectation_errors
+from .config import ConfigError, IntegrationStudy, expectation_errors, load_study
+from .paths import (
+    DEFAULT_DB,
+    ResultsFolder,
+    ResultsUnwritable,
+    find_renderer,
+    renderer_version,
+    report_files_unwritable,
+)
 
 EXIT_BAD_INPUT = 2
 
@@ -53,40 +57,6 @@ def _open_store(args, read_only=False):
         _fail("--db", [f"{args.db}: {error}"])
 
 
-def command_integrate(args, run: bool):
-    """plan/run of an integration study (`"kind": "integrate"`, docs/studies.md)."""
-    import json
-
-    from .executors import make_executor
-    from .integrate_study import parse_integration_study, renderer_errors, run_integration_study
-
-    try:
-        renderer = find_renderer(args.renderer)
-    except FileNotFoundError as error:
-        _fail("renderer", [str(error)])
-    study, errors = parse_integration_study(json.loads(Path(args.config).read_text()),
-                                            Path(args.config).resolve())
-    errors = errors or renderer_errors(study, str(renderer))
-    if errors:
-        _fail(args.config, errors)
-    store = _open_store(args)
-    version = renderer_version(renderer)
-    done = {row["identity"] for row in store.query("SELECT identity FROM integration_results")}
-    left = sum(point.identity(version) not in done for point in study.points)
-    print(f"study {study.name}: {len(study.points)} integrations, {left} to run")
-    if not run:
-        return 0
-    executor = make_executor(getattr(args, "executor", "local"), args.jobs,
-                             getattr(args, "scheduler", None))
-    try:
-        failures = run_integration_study(store, study, str(renderer), version, executor)
-    finally:
-        executor.close()
-    for failure in failures:
-        print(f"failed: {failure}", file=sys.stderr)
-    return 1 if failures else 0
-
-
 def command_write_up(args):
     from .study_report import write_index, write_study_report
 
@@ -110,8 +80,6 @@ def command_write_up(args):
 def command_plan(args):
     from .study_run import format_seconds, summarize_plan, write_plan
 
-    if is_integration_config(args.config):
-        return command_integrate(args, run=False)
     plan, _ = _load_plan(args)
     store = _open_store(args)
     write_plan(store, plan)
@@ -131,8 +99,6 @@ def command_run(args):
     from .report import FORMATS, build_report, format_verdict
     from .study_run import RunOptions, StudyRunner, write_plan
 
-    if is_integration_config(args.config):
-        return command_integrate(args, run=True)
     plan, renderer = _load_plan(args)
     store = _open_store(args)
     write_plan(store, plan)
@@ -145,12 +111,19 @@ def command_run(args):
         StudyRunner(store, ResultsFolder(args.db), executor, options).run(plan)
     finally:
         executor.close()
+    counts = store.study_status_counts(plan.study.name)
+    for failure in store.study_failures(plan.study.name):
+        print(f"failed: {failure['algorithm']} spp={failure['spp']} seed={failure['seed']}: "
+              f"{failure['error']}", file=sys.stderr)
+    if isinstance(plan.study, IntegrationStudy):   # its tables and plots are `mcrt write-up`'s
+        print(f"study {plan.study.name}: {counts.get('done', 0)} of {sum(counts.values())} "
+              f"integrations done")
+        return 0 if set(counts) == {"done"} else 1
     report = build_report(store, plan.study.name)
     print(FORMATS["md"](report))
     with report_files_unwritable(args.db, ResultsFolder(args.db).root):
         _write_run_outputs(args, store, report)
     print(format_verdict(report), end="")
-    counts = store.study_status_counts(plan.study.name)
     return 0 if set(counts) == {"done"} else 1
 
 

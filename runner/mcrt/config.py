@@ -1,18 +1,21 @@
-"""Study configs (docs/config.md): load and validate them, every error at once with its key path.
+"""Study configs (docs/config.md, docs/studies.md): load and validate them, every error at once
+with its key path. Two kinds: render studies and integration studies (`"kind": "integrate"`);
+both share the name, claim and verdict keys checked here once.
 
-The runner checks what it owns (the study's structure, seeds, the reference recipe) and the
-few job keys it needs itself (scene, spp, resolution). Every other job key is the renderer's
-to judge: `job_check.check_jobs_with_renderer` asks it, so its rules live in one place.
+The runner checks what it owns (the study's structure, seeds, the reference recipe, the
+expectations' schema) and the few job keys it needs itself (scene, spp, resolution). Every other
+job key, integrand and sampler name is the renderer's to judge: `job_check` asks it, so its
+rules live in one place.
 """
 
+import fnmatch
 import json
+import math
 import re
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from .measurements import slope_range_errors
 from .scene_bundle import SceneBundle, load_scene_bundle
-from .verdict import expectation_errors
 
 # expectations, slope_range and reading are the verdict's (runner/mcrt/verdict.py, docs/studies.md).
 STUDY_KEYS = {"name", "claim", "base_job", "axes", "variants", "seeds", "reference", "algorithm",
@@ -26,6 +29,105 @@ RUNNER_OWNED = {"threads": "set by the runner (one thread per job)",
 MAX_SPP = 1048576
 DEFAULT_SEED_BASE = 1_000_000   # reference chunk seeds start here, far from study seeds
 NAME_PATTERN = re.compile(r"^[a-z0-9][a-z0-9._-]{0,63}$")
+
+
+# ---- the verdict's keys: checked here, evaluated by verdict.py ------------------------------
+
+# Per-seed metrics a study may have, each lower-is-better; a study shows those its results hold.
+METRICS = {
+    "rmse": "whole-image RMSE against the reference (HDR, linear)",
+    "corrected_rmse": "sqrt(max(0, RMSE² − the reference's own per-pixel variance))",
+    "rmse_masked": "RMSE over the pixels whose reference does not see an emitter",
+    "rmse_display": "RMSE of the sRGB-encoded image clamped to [0, 1]",
+    "rel_mse": "relative MSE, mean of (render − reference)² / (reference² + 0.01)",
+    "mae": "mean absolute error",
+}
+# What an expectation may compare: the per-seed metrics and two of every cell.
+EXPECTATION_METRICS = [*METRICS, "render_s", "efficiency"]
+EXPECTATION_TYPES = {"slope": {"algorithm", "within"},
+                     "compare": {"metric", "algorithm", "is", "than"},
+                     "equal_time": {"algorithm", "is", "than"},
+                     "best": {"metric", "algorithm"},
+                     "unbiased": {"algorithms", "within_se"}}
+EXPECTATION_OPTIONAL = {"why", "spp", "among"}
+EXPECTATION_OPTIONAL_BY_TYPE = {"slope": {"metric"}, "equal_time": {"metric"},
+                                "unbiased": {"max_bias_percent", "power"}}
+
+
+def _named_algorithms(expectation: dict) -> list[tuple[str, str]]:
+    named = [(key, expectation[key]) for key in ("algorithm", "than") if key in expectation]
+    named += [(f"among[{i}]", name) for i, name in enumerate(expectation.get("among") or [])]
+    return named
+
+
+def expectation_errors(expectations, labels: list[str] | None) -> list[str]:
+    """Every problem of a config's `expectations`, as "expectations[i].key: message". With
+    labels (the study's algorithm labels), names that match none of them are errors too."""
+    if expectations is None:
+        return []
+    if not isinstance(expectations, list):
+        return ["expectations: expected a list of objects (docs/studies.md)"]
+    errors = []
+    for index, expectation in enumerate(expectations):
+        where = f"expectations[{index}]"
+        kind = expectation.get("type") if isinstance(expectation, dict) else None
+        if kind not in EXPECTATION_TYPES:
+            errors.append(f"{where}.type: expected one of {', '.join(EXPECTATION_TYPES)}, "
+                          f"got {kind!r}")
+            continue
+        required = EXPECTATION_TYPES[kind]
+        for key in sorted(required - set(expectation)):
+            errors.append(f"{where}.{key}: required for type {kind!r}")
+        allowed = (required | EXPECTATION_OPTIONAL
+                   | EXPECTATION_OPTIONAL_BY_TYPE.get(kind, set()) | {"type"})
+        for key in sorted(set(expectation) - allowed):
+            errors.append(f"{where}.{key}: unknown key for type {kind!r}")
+        within = expectation.get("within")
+        if kind == "slope" and not (isinstance(within, list) and len(within) == 2 and all(
+                isinstance(v, int | float) for v in within) and within[0] < within[1]):
+            errors.append(f"{where}.within: expected [low, high] with low < high, got {within!r}")
+        if "metric" in expectation and expectation["metric"] not in [
+                *EXPECTATION_METRICS, "equal_time_rmse"]:
+            errors.append(f"{where}.metric: expected one of {', '.join(EXPECTATION_METRICS)}"
+                          f"{', equal_time_rmse' if kind == 'best' else ''}, got "
+                          f"{expectation['metric']!r}")
+        if kind != "best" and expectation.get("metric") == "equal_time_rmse":
+            errors.append(f"{where}.metric: equal_time_rmse is for type 'best' (use type "
+                          f"'equal_time' to compare two algorithms)")
+        if "is" in expectation and expectation["is"] not in ("lower", "higher"):
+            errors.append(f"{where}.is: expected 'lower' or 'higher', got {expectation['is']!r}")
+        if kind == "unbiased" and not (isinstance(expectation.get("within_se"), int | float)
+                                       and expectation["within_se"] > 0):
+            errors.append(f"{where}.within_se: expected a number of standard errors > 0")
+        if not _is_number_in(expectation.get("max_bias_percent", 1.0), 0.0, math.inf):
+            errors.append(f"{where}.max_bias_percent: expected a percentage > 0, got "
+                          f"{expectation['max_bias_percent']!r}")
+        if not _is_number_in(expectation.get("power", 0.5), 0.0, 1.0):
+            errors.append(f"{where}.power: expected a probability between 0 and 1, got "
+                          f"{expectation['power']!r}")
+        if labels is not None:
+            for key, name in _named_algorithms(expectation):
+                if name not in labels:
+                    errors.append(f"{where}.{key}: no algorithm {name!r} in this study (its "
+                                  f"algorithms: {'; '.join(labels)})")
+            pattern = expectation.get("algorithms")
+            if isinstance(pattern, str) and not fnmatch.filter(labels, pattern):
+                errors.append(f"{where}.algorithms: {pattern!r} matches no algorithm")
+    return errors
+
+
+def _is_number_in(value, low: float, high: float) -> bool:
+    return isinstance(value, int | float) and not isinstance(value, bool) and low < value < high
+
+
+def slope_range_errors(slope_range) -> list[str]:
+    """A config's optional `slope_range`: [lowest N, highest N] of the slope fit."""
+    if slope_range is None or (isinstance(slope_range, list) and len(slope_range) == 2 and all(
+            isinstance(v, int) and not isinstance(v, bool) for v in slope_range)
+            and 0 < slope_range[0] < slope_range[1]):
+        return []
+    return [f"slope_range: expected [lowest N, highest N], integers, got {slope_range!r}"]
+
 
 
 class ConfigError(Exception):
@@ -227,13 +329,10 @@ def resolve_scene(config_path: Path, scene: str) -> Path:
     return path if path.is_absolute() else (config_path.parent / path)
 
 
-def parse_study(raw, config_path: Path) -> Study:
-    """Validates a parsed config; raises ConfigError listing every problem found."""
-    errors: list[str] = []
-    if not isinstance(raw, dict):
-        raise ConfigError([f"{config_path}: expected a JSON object at the top level"])
-    for key in sorted(set(raw) - STUDY_KEYS):
-        errors.append(f"{key}: unknown key (expected one of {', '.join(sorted(STUDY_KEYS))})")
+def _check_common(raw: dict, keys: set[str], errors: list[str]) -> None:
+    """What every kind of study has: known keys, a name, a claim, the verdict's keys."""
+    for key in sorted(set(raw) - keys):
+        errors.append(f"{key}: unknown key (expected one of {', '.join(sorted(keys))})")
     name = raw.get("name")
     if not (isinstance(name, str) and NAME_PATTERN.match(name)):
         errors.append(f"name: expected a name matching {NAME_PATTERN.pattern}, got "
@@ -241,6 +340,15 @@ def parse_study(raw, config_path: Path) -> Study:
     claim = raw.get("claim")
     if not (isinstance(claim, str) and claim.strip()):
         errors.append("claim: expected the chapter's claim this study tests, as text")
+    errors += expectation_errors(raw.get("expectations"), None) + slope_range_errors(
+        raw.get("slope_range"))
+
+
+def parse_study(raw, config_path: Path) -> Study:
+    """Validates a parsed render-study config; raises ConfigError listing every problem."""
+    errors: list[str] = []
+    _check_common(raw, STUDY_KEYS, errors)
+    name, claim = raw.get("name"), raw.get("claim")
     base_job = raw.get("base_job")
     scene = None
     if not isinstance(base_job, dict):
@@ -266,8 +374,6 @@ def parse_study(raw, config_path: Path) -> Study:
     seed_base = reference.seed_base if reference else DEFAULT_SEED_BASE
     seeds = _check_seeds(raw.get("seeds"), seed_base, errors)
     algorithm_keys = _check_algorithm(raw.get("algorithm"), axes, variants, errors)
-    errors += expectation_errors(raw.get("expectations"), None) + slope_range_errors(
-        raw.get("slope_range"))
     if "spp" not in axes and "spp" not in base_job and not (
             variants and all(isinstance(v, dict) and "spp" in v for v in variants)):
         errors.append("base_job.spp: set spp in base_job, axes or every variant (the report is "
@@ -278,7 +384,81 @@ def parse_study(raw, config_path: Path) -> Study:
                  algorithm_keys, scene, raw)
 
 
-def load_study(config_path) -> Study:
+INTEGRATE_KIND = "integrate"
+INTEGRATION_KEYS = {"kind", "name", "claim", "integrands", "samplers", "counts", "trials",
+                    "seeds", "slope_range", "expectations", "reading"}
+INTEGRATION_SAMPLER_KEYS = {"type", "randomize"}
+MAX_COUNT = 1 << 20
+
+
+@dataclass
+class IntegrationStudy:
+    """Every integrand x sampler x point count x seed is one `mcrt-render integrate` job."""
+    name: str
+    claim: str
+    path: Path
+    integrands: list[str]
+    samplers: list[dict]
+    counts: list[int]
+    trials: int
+    seeds: list[int]
+    slope_range: tuple[int, int] | None
+    raw: dict = field(repr=False)
+
+
+def _list_of(raw: dict, key: str, check, errors: list[str]) -> list:
+    values = raw.get(key)
+    if not (isinstance(values, list) and values):
+        errors.append(f"{key}: expected a non-empty list")
+        return []
+    for index, value in enumerate(values):
+        problem = check(value)
+        if problem:
+            errors.append(f"{key}[{index}]: {problem}, got {json.dumps(value)}")
+    return values
+
+
+def _integration_sampler_problem(value) -> str | None:
+    if not (isinstance(value, dict) and isinstance(value.get("type"), str)):
+        return "expected a sampler object with a `type` (docs/samplers.md)"
+    unknown = sorted(set(value) - INTEGRATION_SAMPLER_KEYS)
+    return f"unknown key {unknown[0]!r} (integrate takes type and randomize)" if unknown else None
+
+
+def parse_integration_study(raw: dict, config_path: Path) -> IntegrationStudy:
+    """Validates an integration-study config; the renderer judges integrand and sampler names
+    (job_check). Raises ConfigError listing every problem."""
+    errors: list[str] = []
+    _check_common(raw, INTEGRATION_KEYS, errors)
+    integrands = _list_of(raw, "integrands", lambda v: None if isinstance(v, str)
+                          else "expected an integrand name (mcrt-render integrate --list)", errors)
+    samplers = _list_of(raw, "samplers", _integration_sampler_problem, errors)
+    counts = _list_of(raw, "counts", lambda v: None if _is_int(v) and 1 <= v <= MAX_COUNT
+                      else f"expected an integer in 1..{MAX_COUNT}", errors)
+    seeds = _list_of(raw, "seeds", lambda v: None if _is_int(v) and v >= 0
+                     else "expected an integer >= 0", errors)
+    trials = raw.get("trials", 8)
+    if not (_is_int(trials) and trials >= 2):
+        errors.append(f"trials: expected an integer >= 2 (the MSE needs a spread), got {trials!r}")
+    if errors:
+        raise ConfigError(errors)
+    slope_range = raw.get("slope_range")
+    return IntegrationStudy(raw["name"], raw["claim"], config_path, integrands, samplers, counts,
+                            trials, seeds, tuple(slope_range) if slope_range else None, raw)
+
+
+def parse_any_study(raw, config_path: Path) -> "Study | IntegrationStudy":
+    if not isinstance(raw, dict):
+        raise ConfigError([f"{config_path}: expected a JSON object at the top level"])
+    if raw.get("kind", "render") == INTEGRATE_KIND:
+        return parse_integration_study(raw, config_path)
+    if "kind" in raw:
+        raise ConfigError([f"kind: expected {INTEGRATE_KIND!r} or no kind (a render study), "
+                           f"got {_describe(raw['kind'])}"])
+    return parse_study(raw, config_path)
+
+
+def load_study(config_path) -> "Study | IntegrationStudy":
     config_path = Path(config_path).resolve()
     try:
         raw = json.loads(config_path.read_text())
@@ -287,4 +467,4 @@ def load_study(config_path) -> Study:
     except json.JSONDecodeError as error:
         raise ConfigError([f"{config_path}: not JSON (line {error.lineno}, column "
                            f"{error.colno}: {error.msg})"]) from None
-    return parse_study(raw, config_path)
+    return parse_any_study(raw, config_path)

@@ -139,7 +139,7 @@ def _script_json(value) -> str:
 def build_html_page(store: Store, report: Report, plot_paths: list[Path],
                     all_seeds: bool = False) -> str:
     m = report.measurements
-    [config] = store.query("SELECT config_json FROM studies WHERE name = ?", (m.study,))
+    config = store.study_config(m.study)
     images, missing = _viewer_images(store, m.study, all_seeds)
     counts, *notes = job_notes(m)
     notes += [f"image missing: {entry}" for entry in missing]
@@ -148,7 +148,7 @@ def build_html_page(store: Store, report: Report, plot_paths: list[Path],
         "study": html.escape(m.study),
         "claim": html.escape(m.claim),
         "verdict": _verdict(report),
-        "config": html.escape(json.dumps(json.loads(config["config_json"]), indent=2)),
+        "config": html.escape(json.dumps(config, indent=2)),
         "comparison": _table(comparison_table(m)),
         "slopes": _table(slope_table(m)),
         "equal_time": _section(equal_time_table(m)),

@@ -1,11 +1,14 @@
 """Job keys checked by the one place that owns them: the renderer. Each distinct job of a study
 (seeds aside) and each reference recipe is rendered once at 1x1 pixel; the renderer's input
-errors name a job key path, which is mapped back to the config key that set it. This costs a
-few milliseconds per job and means the runner never restates the renderer's rules."""
+errors name a job key path, which is mapped back to the config key that set it. An integration
+study runs one tiny `integrate` per integrand and per sampler. This costs a few milliseconds per
+job and means the runner never restates the renderer's rules."""
 
 import concurrent.futures
 import json
 
+from .config import IntegrationStudy
+from .integrate_study import IntegrationTask, run_integration_task
 from .jobs import config_key_path
 from .study_run import PlannedStudy
 from .worker import RenderTask, run_render_task
@@ -69,8 +72,28 @@ def _probe_errors(job: dict, provenance: dict, scene, renderer: str) -> list[str
     return errors
 
 
+def _integration_errors(study: IntegrationStudy, renderer: str) -> list[str]:
+    """One run of 1 point and 2 trials per integrand and per sampler: the renderer's own message
+    on a bad name, mapped to the config key that named it."""
+    first = {"integrand": study.integrands[0], "sampler": study.samplers[0], "count": 1,
+             "trials": 2, "seed": 0}
+    probes = [(f"integrands[{i}]", dict(first, integrand=name))
+              for i, name in enumerate(study.integrands)]
+    probes += [(f"samplers[{i}]", dict(first, sampler=sampler))
+               for i, sampler in enumerate(study.samplers)]
+    errors = []
+    for where, job in probes:
+        outcome = run_integration_task(IntegrationTask(0, job, renderer, 60))
+        if outcome.exit_code != 0:
+            message = outcome.stderr.strip().splitlines()[-1:] or [outcome.failure_message()]
+            errors.append(f"{where}: {message[0].removeprefix('mcrt-render: ')}")
+    return errors
+
+
 def check_jobs_with_renderer(plan: PlannedStudy, renderer: str, workers: int) -> list[str]:
     """Errors as "config.key.path: message", each once, in the order of the jobs."""
+    if isinstance(plan.study, IntegrationStudy):
+        return _integration_errors(plan.study, renderer)
     probes = list(_probe_jobs(plan))
     with concurrent.futures.ThreadPoolExecutor(max_workers=workers) as pool:
         found = pool.map(lambda probe: _probe_errors(*probe, plan.study.scene, renderer), probes)

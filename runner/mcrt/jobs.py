@@ -28,11 +28,13 @@ class PlannedJob:
     spp: int
     seed: int
     provenance: dict              # job key path -> the config key path it came from
+    kind: str = "study"           # the jobs table's kind: 'study' (a render) or 'integration'
 
 
 def job_identity(job: dict, scene_digest: str, renderer_version: str,
                  reference_identity: str | None) -> str:
-    content = dict(job, scene=f"sha256:{scene_digest}")
+    # An integration job has no scene (scene_digest "").
+    content = dict(job, scene=f"sha256:{scene_digest}") if scene_digest else job
     return digest({"job": content, "renderer_version": renderer_version,
                    "reference": reference_identity})
 
@@ -67,7 +69,8 @@ def _label(study: Study, job: dict, defaults: dict, variant: str | None) -> str:
         if key == "variant":
             parts.append(f"variant={variant}")
         else:
-            parts.append(f"{key}={describe_value(get_path(job, key, 'default'), defaults.get(key))}")
+            value = get_path(job, key, "default")
+            parts.append(f"{key}={describe_value(value, defaults.get(key))}")
     return " ".join(parts) or "all"
 
 

@@ -19,17 +19,9 @@ from scipy import stats
 
 from . import exr
 from .canonical import get_path
+from .config import METRICS
 from .store import Store
 
-# Per-seed metrics a study may have, each lower-is-better; a study shows those its results hold.
-METRICS = {
-    "rmse": "whole-image RMSE against the reference (HDR, linear)",
-    "corrected_rmse": "sqrt(max(0, RMSE² − the reference's own per-pixel variance))",
-    "rmse_masked": "RMSE over the pixels whose reference does not see an emitter",
-    "rmse_display": "RMSE of the sRGB-encoded image clamped to [0, 1]",
-    "rel_mse": "relative MSE, mean of (render − reference)² / (reference² + 0.01)",
-    "mae": "mean absolute error",
-}
 DEFAULT_METRIC = "rmse"
 # A metric's form with the reference's noise removed, used for fits when the study has it.
 NOISE_CORRECTED = {"rmse": "corrected_rmse"}
@@ -169,15 +161,6 @@ class Measurements:
             [c for c in self.cells if c.algorithm in keep],
             {k: v for k, v in self.slopes.items() if k[0] in keep},
             {k: v for k, v in self.time_lines.items() if k[0] in keep})
-
-
-def slope_range_errors(slope_range) -> list[str]:
-    """A config's optional `slope_range`: [lowest N, highest N] of the slope fit."""
-    if slope_range is None or (isinstance(slope_range, list) and len(slope_range) == 2 and all(
-            isinstance(v, int) and not isinstance(v, bool) for v in slope_range)
-            and 0 < slope_range[0] < slope_range[1]):
-        return []
-    return [f"slope_range: expected [lowest N, highest N], integers, got {slope_range!r}"]
 
 
 def ranking_metric(config: dict) -> str:
@@ -354,14 +337,13 @@ def _seed_result(row, keys: list[str], reference: Reference) -> SeedResult:
 
 def study_measurements(store: Store, study: str) -> Measurements:
     """A render study's measurements from the store's rows of its finished jobs."""
-    [stored] = store.query("SELECT claim, config_json FROM studies WHERE name = ?", (study,))
-    config = json.loads(stored["config_json"])
+    config = store.study_config(study)
     rows = [row for row in store.study_result_rows(study) if row["rmse"] is not None]
     keys = label_keys(rows[0]["algorithm"]) if rows else []
     references = _references(rows)
     results = [_seed_result(row, keys, references[row["reference_path"]]) for row in rows]
     slope_range = config.get("slope_range")
-    measurements = aggregate(study, stored["claim"], results, ranking_metric(config),
+    measurements = aggregate(study, config["claim"], results, ranking_metric(config),
                              tuple(slope_range) if slope_range else None, keys)
     measurements.status_counts = store.study_status_counts(study)
     measurements.failures = [dict(row) for row in store.study_failures(study)]

@@ -53,9 +53,7 @@ def judged(measurements: Measurements, expectations: list[dict] | None) -> Repor
 
 
 def build_report(store: Store, study: str) -> Report:
-    [stored] = store.query("SELECT config_json FROM studies WHERE name = ?", (study,))
-    return judged(study_measurements(store, study),
-                  json.loads(stored["config_json"]).get("expectations"))
+    return judged(study_measurements(store, study), store.study_config(study).get("expectations"))
 
 
 def comparison_table(m: Measurements, axes: bool = False) -> Table:

@@ -112,6 +112,67 @@ MIGRATIONS = [
       result_json TEXT NOT NULL,
       recorded_at REAL NOT NULL);
     """,
+    # 2 -> 3: one pipeline. An integration point is a job of kind 'integration' (claims,
+    # timeouts, retries, the version check), linked to its study without a reference; its
+    # result row is keyed by the job. Rows of version 2 become done jobs of their own.
+    """
+    CREATE TABLE jobs_new (
+      id INTEGER PRIMARY KEY,
+      identity TEXT NOT NULL UNIQUE,
+      kind TEXT NOT NULL CHECK (kind IN ('study', 'reference_chunk', 'integration')),
+      job_json TEXT NOT NULL,
+      renderer_version TEXT NOT NULL,
+      scene_digest TEXT NOT NULL,
+      spp INTEGER NOT NULL,
+      pixels INTEGER NOT NULL,
+      status TEXT NOT NULL DEFAULT 'pending'
+        CHECK (status IN ('pending', 'running', 'done', 'failed')),
+      claimed_by TEXT,
+      lease_until REAL,
+      attempts INTEGER NOT NULL DEFAULT 0,
+      exit_code INTEGER,
+      error TEXT,
+      stderr TEXT,
+      updated_at REAL NOT NULL);
+    INSERT INTO jobs_new SELECT * FROM jobs;
+    DROP TABLE jobs;
+    ALTER TABLE jobs_new RENAME TO jobs;
+    CREATE INDEX jobs_status ON jobs(status);
+    INSERT INTO jobs (identity, kind, job_json, renderer_version, scene_digest, spp, pixels,
+                      status, attempts, exit_code, updated_at)
+      SELECT identity, 'integration', json_object('integrand', integrand, 'sampler',
+             json(sampler_json), 'count', count, 'trials', trials, 'seed', seed),
+             renderer_version, '', count, trials, 'done', 1, 0, recorded_at
+      FROM integration_results;
+    CREATE TABLE integration_results_new (
+      job_id INTEGER PRIMARY KEY REFERENCES jobs(id),
+      dims INTEGER NOT NULL,
+      mse REAL NOT NULL,
+      mse_standard_error REAL NOT NULL,
+      mean_estimate REAL NOT NULL,
+      exact REAL NOT NULL,
+      wall_s REAL NOT NULL,
+      result_json TEXT NOT NULL,
+      recorded_at REAL NOT NULL);
+    INSERT INTO integration_results_new
+      SELECT j.id, i.dims, i.mse, i.mse_standard_error, i.mean_estimate, i.exact, i.wall_s,
+             i.result_json, i.recorded_at
+      FROM integration_results i JOIN jobs j ON j.identity = i.identity;
+    DROP TABLE integration_results;
+    ALTER TABLE integration_results_new RENAME TO integration_results;
+    CREATE TABLE study_jobs_new (
+      study_id INTEGER NOT NULL REFERENCES studies(id),
+      job_id INTEGER NOT NULL REFERENCES jobs(id),
+      reference_id INTEGER REFERENCES reference_images(id),
+      variant TEXT,
+      algorithm TEXT NOT NULL,
+      spp INTEGER NOT NULL,
+      seed INTEGER NOT NULL,
+      PRIMARY KEY (study_id, job_id));
+    INSERT INTO study_jobs_new SELECT * FROM study_jobs;
+    DROP TABLE study_jobs;
+    ALTER TABLE study_jobs_new RENAME TO study_jobs;
+    """,
 ]
 SCHEMA_VERSION = len(MIGRATIONS)
 
@@ -135,6 +196,12 @@ def _claim_is_stale(claimed_by: str | None, lease_until: float | None, now: floa
     except PermissionError:
         return False
     return False
+
+
+def _mark_done(db, job_id: int) -> None:
+    db.execute("UPDATE jobs SET status = 'done', exit_code = 0, error = NULL, stderr = NULL, "
+               "claimed_by = NULL, lease_until = NULL, updated_at = ? WHERE id = ?",
+               (time.time(), job_id))
 
 
 class DamagedDatabase(sqlite3.DatabaseError):
@@ -175,11 +242,11 @@ class Store:
             self._db.execute("PRAGMA journal_mode=WAL")
         self._db.row_factory = sqlite3.Row
         self._db.execute(f"PRAGMA busy_timeout={BUSY_TIMEOUT_MS}")
+        if not read_only:
+            self._migrate()   # before foreign keys go on: a migration may rebuild a table
         self._db.execute("PRAGMA foreign_keys=ON")
         if read_only:
             self._db.set_authorizer(_read_only_authorizer)
-        else:
-            self._migrate()
 
     def _check_intact(self) -> None:
         """Refuses a damaged file before anything writes to it (even the WAL switch writes the
@@ -224,6 +291,9 @@ class Store:
             for script in MIGRATIONS[version:]:
                 for statement in filter(str.strip, script.split(";")):
                     db.execute(statement)
+            if version < SCHEMA_VERSION and db.execute("PRAGMA foreign_key_check").fetchall():
+                raise RuntimeError(f"{self.path}: migration to schema {SCHEMA_VERSION} broke a "
+                                   f"reference; nothing was changed")
             if row is None:
                 db.execute("INSERT INTO schema_version VALUES (?)", (SCHEMA_VERSION,))
             else:
@@ -321,9 +391,19 @@ class Store:
                  counts.get("camera_paths"), counts.get("camera_rays"), counts.get("bounce_rays"),
                  counts.get("shadow_rays"), result.get("mrays_per_s"), result.get("paths_per_s"),
                  image_path, image_checksum, json.dumps(result), time.time()))
-            db.execute("UPDATE jobs SET status = 'done', exit_code = 0, error = NULL, "
-                       "stderr = NULL, claimed_by = NULL, lease_until = NULL, updated_at = ? "
-                       "WHERE id = ?", (time.time(), job_id))
+            _mark_done(db, job_id)
+
+    def record_integration(self, job_id: int, result: dict, wall_s: float) -> None:
+        """An integration job's line: the MSE over its trials against the exact value."""
+        with self.transaction() as db:
+            db.execute(
+                "INSERT OR IGNORE INTO integration_results (job_id, dims, mse, "
+                "mse_standard_error, mean_estimate, exact, wall_s, result_json, recorded_at) "
+                "VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?)",
+                (job_id, result["dims"], result["mse"], result["mse_standard_error"],
+                 result["mean_estimate"], result["exact"], wall_s, json.dumps(result),
+                 time.time()))
+            _mark_done(db, job_id)
 
     def record_failure(self, job_id: int, exit_code: int | None, error: str, stderr: str) -> None:
         with self.transaction() as db:
@@ -375,6 +455,11 @@ class Store:
                 return [(row["samples"], row["wall_s"]) for row in rows]
         return []
 
+    def study_config(self, name: str) -> dict:
+        """The study's config as last planned (its claim included)."""
+        rows = self.query("SELECT config_json FROM studies WHERE name = ?", (name,))
+        return json.loads(rows[0]["config_json"])
+
     def study_id(self, name: str) -> int | None:
         rows = self.query("SELECT id FROM studies WHERE name = ?", (name,))
         return rows[0]["id"] if rows else None
@@ -389,6 +474,14 @@ class Store:
             "FROM study_jobs s JOIN studies t ON t.id = s.study_id "
             "JOIN jobs j ON j.id = s.job_id JOIN results r ON r.job_id = j.id "
             "JOIN reference_images f ON f.id = s.reference_id "
+            "WHERE t.name = ? AND j.status = 'done' ORDER BY s.algorithm, s.spp, s.seed", (name,))
+
+    def integration_rows(self, name: str) -> list[sqlite3.Row]:
+        """One row per finished integration job of the study: its label, N, seed and MSE."""
+        return self.query(
+            "SELECT s.algorithm, s.spp AS count, s.seed, j.pixels AS trials, i.mse, i.wall_s "
+            "FROM study_jobs s JOIN studies t ON t.id = s.study_id "
+            "JOIN jobs j ON j.id = s.job_id JOIN integration_results i ON i.job_id = j.id "
             "WHERE t.name = ? AND j.status = 'done' ORDER BY s.algorithm, s.spp, s.seed", (name,))
 
     def study_status_counts(self, name: str) -> dict[str, int]:

@@ -12,6 +12,7 @@ from pathlib import Path
 
 from . import integrate_study, plot
 from .canonical import file_checksum
+from .config import INTEGRATE_KIND, parse_integration_study
 from .measurements import study_measurements
 from .paths import REPO_ROOT
 from .report import (
@@ -62,16 +63,14 @@ def _verdict_section(report: Report, reading: str) -> list[str]:
     return lines + ([f"Reading: {reading}", ""] if reading else [])
 
 
-def _measured(store: Store, study_name: str, config: dict, renderer_version: str,
+def _measured(store: Store, study_name: str, config: dict,
               folder: Path) -> tuple[Report, list[Path]]:
     """The study's report and its plots (one convergence plot per integrand for integrals)."""
-    if config.get("kind") != integrate_study.KIND:
+    if config.get("kind") != INTEGRATE_KIND:
         report = judged(study_measurements(store, study_name), config["expectations"])
         return report, plot.plot_study(store, report.measurements, folder)
-    study, errors = integrate_study.parse_integration_study(config, Path(study_name))
-    if errors:
-        raise ValueError("; ".join(errors))
-    measurements = integrate_study.integration_measurements(store, study, renderer_version)
+    study = parse_integration_study(config, Path(study_name))
+    measurements = integrate_study.integration_measurements(store, study)
     plots = [plot.plot_convergence(integrate_study.for_integrand(measurements, study, name),
                                    folder / f"{study_name}-{name}-rmse-vs-n.png", "N points")
              for name in dict.fromkeys(config["integrands"])]
@@ -83,14 +82,13 @@ def write_study_report(store: Store, study_name: str, folder: Path, renderer_ver
     """Writes folder/report.md, its plots and summary.json; returns the report's path."""
     folder = Path(folder)
     folder.mkdir(parents=True, exist_ok=True)
-    config = json.loads(store.query("SELECT config_json FROM studies WHERE name = ?",
-                                    (study_name,))[0]["config_json"])
+    config = store.study_config(study_name)
     if not config.get("expectations"):
         raise ValueError(f"study {study_name!r} has no expectations: a verdict needs at least one")
-    report, plots = _measured(store, study_name, config, renderer_version, folder)
+    report, plots = _measured(store, study_name, config, folder)
     m = report.measurements
     tables = [comparison_table(m), slope_table(m), equal_time_table(m), bias_table(report)]
-    if config.get("kind") == integrate_study.KIND:
+    if config.get("kind") == INTEGRATE_KIND:
         tables[2] = None   # times of single integrations are mostly process start-up
     notes = job_notes(m)
     lines = [f"# Study `{study_name}`", "", f"**Claim.** {config['claim']}", "",

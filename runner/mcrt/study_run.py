@@ -1,6 +1,8 @@
 """Running a study: plan its jobs and references into the store, render the missing reference
-chunks and merge them, then render the study's jobs against their references. Every job goes
-through one executor (executors.py) and one scheduling loop (`_drive`)."""
+chunks and merge them, then render the study's jobs against their references. An integration
+study's jobs (integrate_study.py) have no reference and run `mcrt-render integrate`. Every job
+of either kind goes through one executor (executors.py) and one scheduling loop (`_drive`),
+with its claim, timeout, retry and version check."""
 
 import contextlib
 import sqlite3
@@ -15,7 +17,8 @@ from tqdm import tqdm
 
 from . import exr
 from .canonical import file_checksum
-from .config import ReferenceRecipe, Study, resolve_scene
+from .config import IntegrationStudy, ReferenceRecipe, Study, resolve_scene
+from .integrate_study import IntegrationTask, expand_points, run_integration_task
 from .jobs import Canonicalizer, PlannedJob, expand_jobs, job_identity
 from .paths import ResultsFolder, ResultsUnwritable, publish_bytes
 from .references import ReferencePlan, merge_chunks, plan_reference
@@ -36,13 +39,18 @@ def _fit_job_time(timings: list[tuple[int, float]]) -> tuple[float, float]:
 
 @dataclass
 class PlannedStudy:
-    study: Study
+    study: Study | IntegrationStudy
     renderer_version: str
-    jobs: list[tuple[PlannedJob, str, ReferencePlan]]   # (job, identity, its reference)
+    # (job, identity, its reference; None for an integration job)
+    jobs: list[tuple[PlannedJob, str, ReferencePlan | None]]
     references: dict[str, ReferencePlan]
     duplicates: int = 0
     job_ids: dict[str, int] = field(default_factory=dict)        # identity -> jobs.id
     reference_ids: dict[str, int] = field(default_factory=dict)  # identity -> reference_images.id
+
+    @property
+    def scene_digest(self) -> str:
+        return self.study.scene.digest if isinstance(self.study, Study) else ""
 
 
 def _canonical_recipe(study: Study, canonicalize: Canonicalizer) -> ReferenceRecipe:
@@ -54,7 +62,10 @@ def _canonical_recipe(study: Study, canonicalize: Canonicalizer) -> ReferenceRec
     return replace(study.reference, sampler=canonical["sampler"]) if canonical else study.reference
 
 
-def plan_study(study: Study, renderer_version: str, canonicalize: Canonicalizer) -> PlannedStudy:
+def plan_study(study: Study | IntegrationStudy, renderer_version: str,
+               canonicalize: Canonicalizer) -> PlannedStudy:
+    if isinstance(study, IntegrationStudy):
+        return _plan_integration(study, renderer_version)
     scene_digest = study.scene.digest
     jobs, references, seen = [], {}, set()
     expanded = expand_jobs(study, canonicalize)
@@ -69,7 +80,21 @@ def plan_study(study: Study, renderer_version: str, canonicalize: Canonicalizer)
     return PlannedStudy(study, renderer_version, jobs, references, len(expanded) - len(jobs))
 
 
+def _plan_integration(study: IntegrationStudy, renderer_version: str) -> PlannedStudy:
+    jobs, seen = [], set()
+    expanded = expand_points(study)
+    for planned in expanded:
+        identity = job_identity(planned.job, "", renderer_version, None)
+        if identity not in seen:
+            seen.add(identity)
+            jobs.append((planned, identity, None))
+    return PlannedStudy(study, renderer_version, jobs, {}, len(expanded) - len(jobs))
+
+
 def _pixels_of(job: dict) -> int:
+    """Pixels of a render; an integration job's trials play that part (count x trials points)."""
+    if "integrand" in job:
+        return job["trials"]
     width, height = job.get("resolution", [256, 256])   # docs/job.md default
     return width * height
 
@@ -99,7 +124,7 @@ def write_plan(store: Store, plan: PlannedStudy) -> int:
 
 def _write_plan(store: Store, plan: PlannedStudy) -> int:
     study = plan.study
-    scene_digest = study.scene.digest
+    scene_digest = plan.scene_digest
     study_id = store.upsert_study(study.name, study.claim, study.raw, str(study.path))
     with store.transaction() as db:
         for identity, reference in plan.references.items():
@@ -115,11 +140,11 @@ def _write_plan(store: Store, plan: PlannedStudy) -> int:
                 store.add_reference_chunk(db, reference_id, chunk_index, chunk_id, chunk["spp"])
         links = []
         for planned, identity, reference in plan.jobs:
-            job_id = store.add_job(db, identity, "study", planned.job, plan.renderer_version,
+            job_id = store.add_job(db, identity, planned.kind, planned.job, plan.renderer_version,
                                    scene_digest, planned.spp, _pixels_of(planned.job))
             plan.job_ids[identity] = job_id
-            links.append((job_id, plan.reference_ids[reference.identity], planned.variant,
-                          planned.algorithm, planned.spp, planned.seed))
+            links.append((job_id, reference and plan.reference_ids[reference.identity],
+                          planned.variant, planned.algorithm, planned.spp, planned.seed))
         store.replace_study_links(db, study_id, links)
     return study_id
 
@@ -146,7 +171,7 @@ def summarize_plan(store: Store, plan: PlannedStudy, workers: int) -> PlanSummar
         for row in store.chunk_rows(plan.reference_ids[identity]):
             if row["status"] != "done":
                 reference_left += row["spp"] * _pixels_of(reference.chunk_job(0))
-    timings = store.timings(plan.study.scene.digest)
+    timings = store.timings(plan.scene_digest)
     measured = len({samples for samples, _ in timings}) >= 2
     overhead, rate = _fit_job_time(timings) if measured else ASSUMED_JOB_TIME
     jobs_left = sum(1 for status in statuses.values() if status != "done") + sum(
@@ -169,7 +194,8 @@ class RunOptions:
 @dataclass
 class _Work:
     job_id: int
-    task: RenderTask
+    function: object   # run_render_task or run_integration_task, module level for Dask
+    task: RenderTask | IntegrationTask
     allow_failed: bool
     publish: object   # (RenderOutcome) -> None, records the success
 
@@ -193,7 +219,10 @@ class StudyRunner:
                            for identity, row in reference_rows.items()}
         work = []
         for planned, identity, reference in plan.jobs:
-            if reference.identity in ready:
+            if reference is None:
+                work.append(self._integration_work(plan.job_ids[identity], planned.job,
+                                                   plan.renderer_version))
+            elif reference.identity in ready:
                 work.append(self._work(plan, plan.job_ids[identity], planned.job,
                                        reference_bytes[reference.identity],
                                        self.folder.render_path(identity),
@@ -266,8 +295,19 @@ class StudyRunner:
             self.store.record_success(job_id, outcome.result, outcome.wall_s, str(image_path),
                                       file_checksum(image_path), corrected)
 
-        allow_failed = self.options.retry and self.store.job_status(job_id) == "failed"
-        return _Work(job_id, task, allow_failed, publish)
+        return _Work(job_id, run_render_task, task, self._allow_failed(job_id), publish)
+
+    def _integration_work(self, job_id: int, job: dict, renderer_version: str) -> _Work:
+        task = IntegrationTask(job_id, job, self.options.renderer, self.options.timeout_s,
+                               renderer_version)
+
+        def publish(outcome: RenderOutcome) -> None:
+            self.store.record_integration(job_id, outcome.result, outcome.wall_s)
+
+        return _Work(job_id, run_integration_task, task, self._allow_failed(job_id), publish)
+
+    def _allow_failed(self, job_id: int) -> bool:
+        return self.options.retry and self.store.job_status(job_id) == "failed"
 
     # ---- the one scheduling loop -----------------------------------------------------------
 
@@ -286,7 +326,7 @@ class StudyRunner:
                     verdict = self.store.try_claim(item.job_id, self.runner, self.lease_s,
                                                    item.allow_failed)
                     if verdict == "claimed":
-                        in_flight[self.executor.submit(run_render_task, item.task)] = item
+                        in_flight[self.executor.submit(item.function, item.task)] = item
                     elif verdict == "busy":
                         held_elsewhere.append(item)
                     else:

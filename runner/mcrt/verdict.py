@@ -16,7 +16,8 @@ from dataclasses import dataclass
 import numpy as np
 from scipy import optimize, stats
 
-from .measurements import METRICS, Cell, Line, Measurements, common_times, time_line
+from .config import EXPECTATION_METRICS
+from .measurements import Cell, Line, Measurements, common_times, time_line
 
 HOLDS, PART, NOT = "holds", "holds only in part", "does not hold here"
 NOT_SETTLED = "not settled"   # passed, but too weak to have seen what the config forbids
@@ -25,16 +26,9 @@ SLOPE_TOLERANCE_SE = 2.0
 # image mean, and the power the check must have to detect it (docs/studies.md).
 DEFAULT_MAX_BIAS_PERCENT = 0.5
 DEFAULT_POWER = 0.8
-# metric -> whether larger is better (for "best"); the per-seed metrics and two of every cell.
-LARGER_IS_BETTER = {**dict.fromkeys(METRICS, False), "render_s": False, "efficiency": True}
-TYPES = {"slope": {"algorithm", "within"},
-         "compare": {"metric", "algorithm", "is", "than"},
-         "equal_time": {"algorithm", "is", "than"},
-         "best": {"metric", "algorithm"},
-         "unbiased": {"algorithms", "within_se"}}
-OPTIONAL = {"why", "spp", "among"}
-OPTIONAL_BY_TYPE = {"slope": {"metric"}, "equal_time": {"metric"},
-                    "unbiased": {"max_bias_percent", "power"}}
+# metric -> whether larger is better (for "best"): efficiency alone is.
+LARGER_IS_BETTER = {metric: metric == "efficiency" for metric in EXPECTATION_METRICS}
+
 
 
 @dataclass
@@ -45,70 +39,6 @@ class Outcome:
     detail: str      # the numbers behind the grade
     short: str       # the key number alone, for the one-line index
     why: str         # what the expectation tests, from the config
-
-
-def _named_algorithms(expectation: dict) -> list[tuple[str, str]]:
-    named = [(key, expectation[key]) for key in ("algorithm", "than") if key in expectation]
-    named += [(f"among[{i}]", name) for i, name in enumerate(expectation.get("among") or [])]
-    return named
-
-
-def expectation_errors(expectations, labels: list[str] | None) -> list[str]:
-    """Every problem of a config's `expectations`, as "expectations[i].key: message". With
-    labels (the study's algorithm labels), names that match none of them are errors too."""
-    if expectations is None:
-        return []
-    if not isinstance(expectations, list):
-        return ["expectations: expected a list of objects (docs/studies.md)"]
-    errors = []
-    for index, expectation in enumerate(expectations):
-        where = f"expectations[{index}]"
-        kind = expectation.get("type") if isinstance(expectation, dict) else None
-        if kind not in TYPES:
-            errors.append(f"{where}.type: expected one of {', '.join(TYPES)}, got {kind!r}")
-            continue
-        required = TYPES[kind]
-        for key in sorted(required - set(expectation)):
-            errors.append(f"{where}.{key}: required for type {kind!r}")
-        allowed = required | OPTIONAL | OPTIONAL_BY_TYPE.get(kind, set()) | {"type"}
-        for key in sorted(set(expectation) - allowed):
-            errors.append(f"{where}.{key}: unknown key for type {kind!r}")
-        within = expectation.get("within")
-        if kind == "slope" and not (isinstance(within, list) and len(within) == 2 and all(
-                isinstance(v, int | float) for v in within) and within[0] < within[1]):
-            errors.append(f"{where}.within: expected [low, high] with low < high, got {within!r}")
-        if "metric" in expectation and expectation["metric"] not in LARGER_IS_BETTER | {
-                "equal_time_rmse": False}:
-            errors.append(f"{where}.metric: expected one of {', '.join(LARGER_IS_BETTER)}"
-                          f"{', equal_time_rmse' if kind == 'best' else ''}, got "
-                          f"{expectation['metric']!r}")
-        if kind != "best" and expectation.get("metric") == "equal_time_rmse":
-            errors.append(f"{where}.metric: equal_time_rmse is for type 'best' (use type "
-                          f"'equal_time' to compare two algorithms)")
-        if "is" in expectation and expectation["is"] not in ("lower", "higher"):
-            errors.append(f"{where}.is: expected 'lower' or 'higher', got {expectation['is']!r}")
-        if kind == "unbiased" and not (isinstance(expectation.get("within_se"), int | float)
-                                       and expectation["within_se"] > 0):
-            errors.append(f"{where}.within_se: expected a number of standard errors > 0")
-        if not _is_number_in(expectation.get("max_bias_percent", 1.0), 0.0, math.inf):
-            errors.append(f"{where}.max_bias_percent: expected a percentage > 0, got "
-                          f"{expectation['max_bias_percent']!r}")
-        if not _is_number_in(expectation.get("power", 0.5), 0.0, 1.0):
-            errors.append(f"{where}.power: expected a probability between 0 and 1, got "
-                          f"{expectation['power']!r}")
-        if labels is not None:
-            for key, name in _named_algorithms(expectation):
-                if name not in labels:
-                    errors.append(f"{where}.{key}: no algorithm {name!r} in this study (its "
-                                  f"algorithms: {'; '.join(labels)})")
-            pattern = expectation.get("algorithms")
-            if isinstance(pattern, str) and not fnmatch.filter(labels, pattern):
-                errors.append(f"{where}.algorithms: {pattern!r} matches no algorithm")
-    return errors
-
-
-def _is_number_in(value, low: float, high: float) -> bool:
-    return isinstance(value, int | float) and not isinstance(value, bool) and low < value < high
 
 
 def _grade_fraction(passed: int, total: int) -> str:

@@ -46,6 +46,7 @@ class RenderOutcome:
     exr: bytes | None
     wall_s: float
     expected_version: str | None = None
+    needs_image: bool = True      # False for an integration job: its result line is all
 
     @property
     def version_mismatch(self) -> bool:
@@ -54,22 +55,25 @@ class RenderOutcome:
 
     @property
     def succeeded(self) -> bool:
-        return self.exit_code == 0 and bool(self.result) and self.result.get("status") == "ok" \
-            and self.exr is not None and not self.version_mismatch
+        # `integrate` prints its numbers without a status; every failure line has one.
+        return self.exit_code == 0 and bool(self.result) and \
+            self.result.get("status", "ok") == "ok" and \
+            (self.exr is not None or not self.needs_image) and not self.version_mismatch
 
     def failure_message(self) -> str:
         if self.exit_code is None:
             return f"timed out after {self.wall_s:.1f} s"
         if self.version_mismatch:
             return (version_mismatch_message(self.result.get("renderer_version"),
-                                             self.expected_version) + "; the image was not kept")
+                                             self.expected_version)
+                    + ("; the image was not kept" if self.needs_image else "; nothing was kept"))
         if self.result and self.result.get("message"):
             where = self.result.get("where")
             return f"{where}: {self.result['message']}" if where else self.result["message"]
         if self.exit_code < 0:
             return f"killed by signal {-self.exit_code}"
         if self.exit_code == 0:
-            return "exit 0 but no ok result line and image"
+            return "exit 0 but no ok result line" + (" and image" if self.needs_image else "")
         return f"exit code {self.exit_code}"
 
 
@@ -93,23 +97,30 @@ def run_render_task(task: RenderTask) -> RenderOutcome:
             (folder / "reference.exr").write_bytes(task.reference_exr)
             job["reference"] = "reference.exr"
         (folder / "job.json").write_text(json.dumps(job))
-        started = time.monotonic()
-        process = subprocess.Popen([task.renderer, "render", "job.json"], cwd=folder,
-                                   stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
-                                   errors="replace")
-        try:
-            stdout, stderr = process.communicate(timeout=task.timeout_s)
-            exit_code = process.returncode
-        except subprocess.TimeoutExpired:
-            _kill_tree(process)
-            stdout, stderr = process.communicate()
-            exit_code = None
-            stderr += f"\nmcrt: killed after the {task.timeout_s} s timeout"
-        wall_s = time.monotonic() - started
+        exit_code, stdout, stderr, wall_s = run_command([task.renderer, "render", "job.json"],
+                                                        folder, task.timeout_s)
         output = folder / "out.exr"
         exr = output.read_bytes() if exit_code == 0 and output.is_file() else None
         return RenderOutcome(task.job_id, exit_code, last_json_line(stdout),
                              stderr[-STDERR_LIMIT:], exr, wall_s, task.renderer_version)
+
+
+def run_command(command: list[str], cwd, timeout_s: float | None) -> tuple[int | None, str, str,
+                                                                           float]:
+    """(exit code, stdout, stderr, wall seconds) of one renderer run; exit code None when it
+    was killed at the timeout."""
+    started = time.monotonic()
+    process = subprocess.Popen(command, cwd=cwd, stdout=subprocess.PIPE, stderr=subprocess.PIPE,
+                               text=True, errors="replace")
+    try:
+        stdout, stderr = process.communicate(timeout=timeout_s)
+        exit_code = process.returncode
+    except subprocess.TimeoutExpired:
+        _kill_tree(process)
+        stdout, stderr = process.communicate()
+        exit_code = None
+        stderr += f"\nmcrt: killed after the {timeout_s} s timeout"
+    return exit_code, stdout, stderr, time.monotonic() - started
 
 
 def _kill_tree(process: subprocess.Popen) -> None:

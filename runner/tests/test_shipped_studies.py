@@ -2,17 +2,15 @@
 every study has a reference of at least 4096 spp and at least 4 seeds per point (the issue's
 rules). run-studies.sh refuses an unknown study by name."""
 
-import json
 import subprocess
 
 import pytest
 
 from mcrt.canonical import renderer_canonicalizer
-from mcrt.config import load_study
-from mcrt.integrate_study import is_integration_config, parse_integration_study
+from mcrt.config import IntegrationStudy, expectation_errors, load_study
+from mcrt.integrate_study import expand_points
 from mcrt.jobs import expand_jobs
 from mcrt.paths import REPO_ROOT
-from mcrt.verdict import expectation_errors
 
 CONFIGS = sorted((REPO_ROOT / "configs" / "studies").glob("*.json")) + [
     REPO_ROOT / "configs" / "default.json"]
@@ -20,12 +18,12 @@ CONFIGS = sorted((REPO_ROOT / "configs" / "studies").glob("*.json")) + [
 
 @pytest.mark.parametrize("path", CONFIGS, ids=lambda path: path.stem)
 def test_shipped_study_is_valid_and_judged(path, renderer):
-    if is_integration_config(path):
-        study, errors = parse_integration_study(json.loads(path.read_text()), path)
-        assert errors == []
-        assert len(study.raw["seeds"]) >= 4 and study.raw["trials"] >= 2
+    study = load_study(path)
+    if isinstance(study, IntegrationStudy):
+        labels = sorted({planned.algorithm for planned in expand_points(study)})
+        assert expectation_errors(study.raw["expectations"], labels) == []
+        assert len(study.seeds) >= 4 and study.trials >= 2
     else:
-        study = load_study(path)
         canonicalize = renderer_canonicalizer(renderer)
         labels = sorted({planned.algorithm for planned in expand_jobs(study, canonicalize)})
         assert expectation_errors(study.raw["expectations"], labels) == []

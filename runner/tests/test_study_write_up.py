@@ -51,15 +51,21 @@ def test_integration_study_runs_resumes_and_writes_up(tmp_path, renderer):
     config = write(tmp_path, INTEGRATE)
     first = mcrt(tmp_path, renderer, "run", config, "--jobs", "2")
     assert first.returncode == 0, first.stderr
-    assert "80 integrations, 80 to run" in first.stdout
-    with sqlite3.connect(tmp_path / "results" / "mcrt.sqlite") as db:
-        assert db.execute("SELECT version FROM schema_version").fetchone()[0] >= 2
-        rows = db.execute("SELECT integrand, count, trials, mse, exact FROM "
-                          "integration_results").fetchall()
-    assert len(rows) == 80
-    assert all(trials == 8 and mse >= 0 for _, _, trials, mse, _ in rows)
+    assert "80 of 80 integrations done" in first.stdout
+    database = tmp_path / "results" / "mcrt.sqlite"
+    with sqlite3.connect(database) as db:
+        assert db.execute("SELECT version FROM schema_version").fetchone()[0] >= 3
+        rows = db.execute("SELECT j.kind, j.pixels, i.mse FROM integration_results i "
+                          "JOIN jobs j ON j.id = i.job_id").fetchall()
+        attempts = db.execute("SELECT SUM(attempts) FROM jobs").fetchone()[0]
+    assert len(rows) == 80 == attempts
+    assert all(kind == "integration" and trials == 8 and mse >= 0 for kind, trials, mse in rows)
+    assert "80 jobs, 80 done, 0 failed, 0 to run" in mcrt(tmp_path, renderer, "plan",
+                                                          config).stdout
     again = mcrt(tmp_path, renderer, "run", config, "--jobs", "2")
-    assert "80 integrations, 0 to run" in again.stdout, again.stdout
+    assert "80 of 80 integrations done" in again.stdout, again.stdout
+    with sqlite3.connect(database) as db:   # nothing ran twice
+        assert db.execute("SELECT SUM(attempts) FROM jobs").fetchone()[0] == 80
 
     results = tmp_path / "write-up"
     written = mcrt(tmp_path, renderer, "write-up", "integrals", "--results", str(results))

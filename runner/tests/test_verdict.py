@@ -6,17 +6,9 @@ import math
 import numpy as np
 import pytest
 
+from mcrt.config import expectation_errors
 from mcrt.measurements import Bias, Cell, Estimate, Reference, SeedResult, aggregate
-from mcrt.verdict import (
-    HOLDS,
-    NOT,
-    NOT_SETTLED,
-    PART,
-    evaluate,
-    expectation_errors,
-    study_verdict,
-    t_band,
-)
+from mcrt.verdict import HOLDS, NOT, NOT_SETTLED, PART, evaluate, study_verdict, t_band
 
 
 def seed_result(algorithm, spp, rmse, seconds=None, seed=0, mean_error=math.nan, reference=None):
