@@ -1,6 +1,8 @@
 """The `mcrt` command: plan, run, report, plot, query (docs/config.md has examples)."""
 
 import argparse
+import csv
+import json
 import os
 import sqlite3
 import sys
@@ -181,14 +183,23 @@ def command_query(args):
     store = _open_store(args, read_only=True)
     try:
         cursor = store.cursor(args.sql, args.parameters)
+        header = [column[0] for column in cursor.description or []]
+        rows = cursor.fetchall()
     except sqlite3.Error as error:
         _fail("SQL", [str(error)])
-    header = [column[0] for column in cursor.description or []]
-    rows = [["" if value is None else str(value) for value in row] for row in cursor.fetchall()]
-    widths = [max([len(name)] + [len(row[i]) for row in rows]) for i, name in enumerate(header)]
-    print("  ".join(name.ljust(width) for name, width in zip(header, widths, strict=True)))
-    for row in rows:
-        print("  ".join(value.ljust(width) for value, width in zip(row, widths, strict=True)))
+    if args.format == "json":
+        for row in rows:
+            print(json.dumps(dict(zip(header, row, strict=True))))
+    elif args.format == "csv":
+        writer = csv.writer(sys.stdout, lineterminator="\n")
+        writer.writerow(header)
+        writer.writerows(rows)
+    else:
+        texts = [["" if value is None else str(value) for value in row] for row in rows]
+        widths = [max([len(name)] + [len(row[i]) for row in texts])
+                  for i, name in enumerate(header)]
+        for line in [header, *texts]:
+            print("  ".join(value.ljust(width) for value, width in zip(line, widths, strict=True)))
 
 
 def _parser():
@@ -243,6 +254,8 @@ def _parser():
     write_up.set_defaults(handler=command_write_up)
     query = with_db(commands.add_parser("query", help="read-only SQL, parameters bound"))
     query.add_argument("sql")
+    query.add_argument("--format", choices=["table", "csv", "json"], default="table",
+                       help="aligned columns, CSV with a header, or one JSON object per row")
     query.add_argument("parameters", nargs="*", help="values for the ? placeholders")
     query.set_defaults(handler=command_query)
     return parser
@@ -255,9 +268,16 @@ def main(argv=None) -> int:
     if getattr(args, "timeout", None) is not None and args.timeout <= 0:
         _fail("--timeout", [f"expected seconds > 0, got {args.timeout}"])
     try:
-        return args.handler(args) or 0
+        code = args.handler(args) or 0
+        sys.stdout.flush()   # here, so a closed pipe is caught below and not at exit
+        return code
     except ResultsUnwritable as error:   # a full or read-only results folder: nothing is lost
         print(f"mcrt: {error}", file=sys.stderr)
+        return 1
+    except BrokenPipeError:
+        # `mcrt query ... | head`: the reader has what it wanted. Python would print a traceback
+        # flushing stdout at exit; point stdout at /dev/null instead (Python docs, SIGPIPE).
+        os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
         return 1
 
 

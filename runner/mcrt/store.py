@@ -172,6 +172,33 @@ MIGRATIONS = [
     INSERT INTO study_jobs_new SELECT * FROM study_jobs;
     DROP TABLE study_jobs;
     ALTER TABLE study_jobs_new RENAME TO study_jobs;
+    """,    # 3 -> 4: the view for the common questions (docs/schema.md): one row per finished render
+    # of a study, one column per job key a study can sweep (jobs are canonical: every key set).
+    """
+    CREATE VIEW study_results AS SELECT
+      t.name AS study, json_extract(t.config_json, '$.base_job.scene') AS scene,
+      json_extract(j.job_json, '$.sampler.type') AS sampler,
+      json_extract(j.job_json, '$.sampler.randomize') AS sampler_randomize,
+      json_extract(j.job_json, '$.integrator.max_depth') AS max_depth,
+      json_extract(j.job_json, '$.integrator.nee') AS nee,
+      json_extract(j.job_json, '$.integrator.mis') AS mis,
+      json_extract(j.job_json, '$.integrator.hemisphere') AS hemisphere,
+      json_extract(j.job_json, '$.integrator.branching') AS branching,
+      json_extract(j.job_json, '$.integrator.roulette.mode') AS roulette_mode,
+      json_extract(j.job_json, '$.integrator.roulette.p') AS roulette_p,
+      json_extract(j.job_json, '$.integrator.roulette.start_depth') AS roulette_start_depth,
+      json_extract(j.job_json, '$.adaptive') AS adaptive,
+      json_extract(j.job_json, '$.camera') AS camera,
+      json_extract(j.job_json, '$.resolution') AS resolution,
+      json_extract(j.job_json, '$.background') AS background,
+      s.variant, s.algorithm, s.spp, s.seed,
+      r.rmse, r.rel_mse, r.mae, json_extract(r.result_json, '$.metrics.mean_error') AS mean_error,
+      r.corrected_mse, r.render_s, r.wall_s, r.paths_per_s, r.mrays_per_s,
+      f.path AS reference, f.noise_variance AS reference_noise_variance,
+      r.image_path AS image, j.identity
+    FROM study_jobs s JOIN studies t ON t.id = s.study_id JOIN jobs j ON j.id = s.job_id
+      JOIN results r ON r.job_id = j.id JOIN reference_images f ON f.id = s.reference_id
+    WHERE j.status = 'done';
     """,
 ]
 SCHEMA_VERSION = len(MIGRATIONS)
