@@ -20,7 +20,7 @@ def _query_examples() -> list[tuple[str, list[str]]]:
     quoted SQL may run over several lines."""
     examples = []
     for path in DOCS:
-        for block in re.findall(r"```[a-z]*\n(.*?)```", path.read_text(), re.S):
+        for block in re.findall(r"```[a-z]*\n(.*?)```", path.read_text(), re.DOTALL):
             for command in re.split(r"\n(?=(?:\.venv/bin/)?mcrt )", block):
                 command = command.split("  #")[0].strip()
                 if re.match(r"(\.venv/bin/)?mcrt query ", command):

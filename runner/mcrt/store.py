@@ -172,7 +172,8 @@ MIGRATIONS = [
     INSERT INTO study_jobs_new SELECT * FROM study_jobs;
     DROP TABLE study_jobs;
     ALTER TABLE study_jobs_new RENAME TO study_jobs;
-    """,    # 3 -> 4: the view for the common questions (docs/schema.md): one row per finished render
+    """,
+    # 3 -> 4: the view for the common questions (docs/schema.md): one row per finished render
     # of a study, one column per job key a study can sweep (jobs are canonical: every key set).
     """
     CREATE VIEW study_results AS SELECT
@@ -192,7 +193,8 @@ MIGRATIONS = [
       json_extract(j.job_json, '$.resolution') AS resolution,
       json_extract(j.job_json, '$.background') AS background,
       s.variant, s.algorithm, s.spp, s.seed,
-      r.rmse, r.rel_mse, r.mae, json_extract(r.result_json, '$.metrics.mean_error') AS mean_error,
+      r.rmse, r.rel_mse, r.mae,
+      json_extract(r.result_json, '$.metrics.mean_error') AS mean_error,
       r.corrected_mse, r.render_s, r.wall_s, r.paths_per_s, r.mrays_per_s,
       f.path AS reference, f.noise_variance AS reference_noise_variance,
       r.image_path AS image, j.identity
