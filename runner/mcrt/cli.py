@@ -80,11 +80,11 @@ def command_write_up(args):
 
 
 def command_plan(args):
-    from .study_run import format_seconds, summarize_plan, write_plan
+    from .study_run import format_seconds, summarize_plan
 
     plan, _ = _load_plan(args)
-    store = _open_store(args)
-    write_plan(store, plan)
+    # Reads only: `mcrt plan` changes nothing on disk (`mcrt run` records the plan).
+    store = _open_store(args, read_only=True) if Path(args.db).exists() else None
     workers = args.jobs or os.cpu_count() or 1
     summary = summarize_plan(store, plan, workers)
     basis = "from stored timings" if summary.estimate_measured else "assumed rate, no timings yet"

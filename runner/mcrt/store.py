@@ -462,6 +462,16 @@ class Store:
 
     # ---- reading ---------------------------------------------------------------------------
 
+    def statuses_by_identity(self, identities: list[str]) -> dict[str, str]:
+        """identity -> status of the jobs among `identities` the store has."""
+        found = {}
+        for start in range(0, len(identities), 500):   # SQLite's bound-parameter limit
+            batch = identities[start:start + 500]
+            found.update((row["identity"], row["status"]) for row in self.query(
+                f"SELECT identity, status FROM jobs WHERE identity IN "
+                f"({', '.join('?' * len(batch))})", batch))
+        return found
+
     def job_status(self, job_id: int) -> str:
         return self.query("SELECT status FROM jobs WHERE id = ?", (job_id,))[0]["status"]
 

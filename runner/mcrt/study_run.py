@@ -116,6 +116,11 @@ def stop_if_unwritable(store: Store, study_name: str):
             f"or make {store.path.parent} writable, then run again to render the rest") from error
 
 
+def _chunk_identity(plan: PlannedStudy, reference: ReferencePlan, chunk_index: int) -> str:
+    return job_identity(reference.chunk_job(chunk_index), plan.scene_digest,
+                        plan.renderer_version, None)
+
+
 def write_plan(store: Store, plan: PlannedStudy) -> int:
     """Records the study, its jobs, references and chunks (idempotent); returns the study id."""
     with stop_if_unwritable(store, plan.study.name):
@@ -133,7 +138,7 @@ def _write_plan(store: Store, plan: PlannedStudy) -> int:
             plan.reference_ids[identity] = reference_id
             for chunk_index in range(reference.recipe.chunks):
                 chunk = reference.chunk_job(chunk_index)
-                chunk_identity = job_identity(chunk, scene_digest, plan.renderer_version, None)
+                chunk_identity = _chunk_identity(plan, reference, chunk_index)
                 chunk_id = store.add_job(db, chunk_identity, "reference_chunk", chunk,
                                          plan.renderer_version, scene_digest, chunk["spp"],
                                          _pixels_of(chunk))
@@ -159,27 +164,25 @@ class PlanSummary:
     estimate_measured: bool    # from stored timings, or from ASSUMED_JOB_TIME
 
 
-def summarize_plan(store: Store, plan: PlannedStudy, workers: int) -> PlanSummary:
+def summarize_plan(store: Store | None, plan: PlannedStudy, workers: int) -> PlanSummary:
     """Counts and an estimated time: samples left x seconds per sample of stored similar jobs,
-    spread over the workers."""
-    statuses = {job_id: store.job_status(job_id) for job_id in plan.job_ids.values()}
+    spread over the workers. Reads the store only (None: no database yet, nothing done)."""
+    chunks = [(reference.chunk_job(index), _chunk_identity(plan, reference, index))
+              for reference in plan.references.values() for index in range(reference.recipe.chunks)]
+    identities = [identity for _, identity, _ in plan.jobs] + [identity for _, identity in chunks]
+    known = store.statuses_by_identity(identities) if store else {}
+    statuses = [known.get(identity, "pending") for _, identity, _ in plan.jobs]
     left_samples = sum(planned.spp * _pixels_of(planned.job)
-                       for planned, identity, _ in plan.jobs
-                       if statuses[plan.job_ids[identity]] != "done")
-    reference_left = 0
-    for identity, reference in plan.references.items():
-        for row in store.chunk_rows(plan.reference_ids[identity]):
-            if row["status"] != "done":
-                reference_left += row["spp"] * _pixels_of(reference.chunk_job(0))
-    timings = store.timings(plan.scene_digest)
+                       for (planned, _, _), status in zip(plan.jobs, statuses, strict=True)
+                       if status != "done")
+    chunks_left = [job for job, identity in chunks if known.get(identity) != "done"]
+    reference_left = sum(job["spp"] * _pixels_of(job) for job in chunks_left)
+    timings = store.timings(plan.scene_digest) if store else []
     measured = len({samples for samples, _ in timings}) >= 2
     overhead, rate = _fit_job_time(timings) if measured else ASSUMED_JOB_TIME
-    jobs_left = sum(1 for status in statuses.values() if status != "done") + sum(
-        1 for identity in plan.references for row in store.chunk_rows(plan.reference_ids[identity])
-        if row["status"] != "done")
+    jobs_left = sum(status != "done" for status in statuses) + len(chunks_left)
     estimate = (jobs_left * overhead + (left_samples + reference_left) * rate) / workers
-    values = list(statuses.values())
-    return PlanSummary(len(values), values.count("done"), values.count("failed"),
+    return PlanSummary(len(statuses), statuses.count("done"), statuses.count("failed"),
                        reference_left, estimate, measured)
 
 
