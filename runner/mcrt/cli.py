@@ -20,6 +20,7 @@ from .paths import (
 )
 
 EXIT_BAD_INPUT = 2
+EXIT_INTERRUPTED = 130   # 128 + SIGINT, as a shell reports Ctrl-C
 
 
 def _load_plan(args):
@@ -111,21 +112,42 @@ def command_run(args):
     options = RunOptions(str(renderer), args.retry, args.timeout, progress=not args.quiet)
     try:
         StudyRunner(store, ResultsFolder(args.db), executor, options).run(plan)
+    except KeyboardInterrupt:
+        # Every finished job is recorded; the ones in hand are claimed by a process that is
+        # gone, so the rerun takes them at once.
+        counts = store.study_status_counts(plan.study.name)
+        print(f"\ninterrupted: {counts.get('done', 0)} of {sum(counts.values())} done; rerun to "
+              f"resume", file=sys.stderr)
+        return EXIT_INTERRUPTED
     finally:
         executor.close()
     counts = store.study_status_counts(plan.study.name)
-    for failure in store.study_failures(plan.study.name):
-        print(f"failed: {failure['algorithm']} spp={failure['spp']} seed={failure['seed']}: "
-              f"{failure['error']}", file=sys.stderr)
     if isinstance(plan.study, IntegrationStudy):   # its tables and plots are `mcrt write-up`'s
         print(f"study {plan.study.name}: {counts.get('done', 0)} of {sum(counts.values())} "
               f"integrations done")
-        return 0 if set(counts) == {"done"} else 1
-    report = build_report(store, plan.study.name)
-    print(FORMATS["md"](report))
-    with report_files_unwritable(args.db, ResultsFolder(args.db).root):
-        _write_run_outputs(args, store, report)
-    print(format_verdict(report), end="")
+    else:
+        report = build_report(store, plan.study.name)
+        print(FORMATS["md"](report))
+        with report_files_unwritable(args.db, ResultsFolder(args.db).root):
+            _write_run_outputs(args, store, report)
+        print(format_verdict(report), end="")
+    return _print_failures(store, plan.study.name)
+
+
+def _print_failures(store, study: str) -> int:
+    """Last, where the user looks: each failed job and reference chunk with its reason, and
+    how to try them again. Returns the exit code of the run."""
+    failures = [f"{row['algorithm']} spp={row['spp']} seed={row['seed']}: {row['error']}"
+                for row in store.study_failures(study)]
+    failures += [f"reference {row['identity']} chunk {row['chunk_index']}: {row['error']} "
+                 f"(its {row['waiting']} jobs wait for it)" for row in store.failed_chunks(study)]
+    for failure in failures:
+        print(f"failed: {failure}", file=sys.stderr)
+    if failures:
+        print(f"mcrt: {len(failures)} failed; fix the cause, then `mcrt run CONFIG --retry` tries "
+              f"them again (details: mcrt query \"SELECT identity, error, stderr FROM jobs WHERE "
+              f"status = 'failed'\")", file=sys.stderr)
+    counts = store.study_status_counts(study)
     return 0 if set(counts) == {"done"} else 1
 
 
@@ -274,6 +296,9 @@ def main(argv=None) -> int:
     except ResultsUnwritable as error:   # a full or read-only results folder: nothing is lost
         print(f"mcrt: {error}", file=sys.stderr)
         return 1
+    except KeyboardInterrupt:   # Ctrl-C before a run started (planning, checking, a report)
+        print("\nmcrt: interrupted", file=sys.stderr)
+        return EXIT_INTERRUPTED
     except BrokenPipeError:
         # `mcrt query ... | head`: the reader has what it wanted. Python would print a traceback
         # flushing stdout at exit; point stdout at /dev/null instead (Python docs, SIGPIPE).

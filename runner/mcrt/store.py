@@ -529,6 +529,16 @@ class Store:
                           "WHERE t.name = ? GROUP BY j.status", (name,))
         return {row["status"]: row["n"] for row in rows}
 
+    def failed_chunks(self, name: str) -> list[sqlite3.Row]:
+        """Failed chunks of the study's references, with how many of its jobs each holds up."""
+        return self.query(
+            "SELECT f.identity, c.chunk_index, j.error, (SELECT COUNT(*) FROM study_jobs w "
+            "WHERE w.study_id = t.id AND w.reference_id = f.id) AS waiting "
+            "FROM studies t JOIN reference_images f ON f.id IN (SELECT reference_id FROM "
+            "study_jobs WHERE study_id = t.id) JOIN reference_chunks c ON c.reference_id = f.id "
+            "JOIN jobs j ON j.id = c.job_id WHERE t.name = ? AND j.status = 'failed' "
+            "ORDER BY f.identity, c.chunk_index", (name,))
+
     def study_failures(self, name: str) -> list[sqlite3.Row]:
         return self.query("SELECT s.algorithm, s.spp, s.seed, j.exit_code, j.error FROM study_jobs"
                           " s JOIN studies t ON t.id = s.study_id JOIN jobs j ON j.id = s.job_id "
