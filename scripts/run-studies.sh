@@ -35,8 +35,9 @@ status=0
 for study in "$@"; do
   start=$SECONDS
   echo "== $study"
+  # --replace: the committed config owns its study's name, so an edited one replaces it.
   "$MCRT" run "$(config_of "$study")" --jobs "$JOBS" --db "$DB" --quiet --no-plots \
-    --no-html > /dev/null
+    --no-html --replace > /dev/null
   code=$?
   if [ "$code" -eq 2 ]; then exit 2; fi       # a bad config: nothing ran, nothing to write up
   [ "$code" -eq 0 ] || status=1

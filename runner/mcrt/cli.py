@@ -8,7 +8,7 @@ import sqlite3
 import sys
 from pathlib import Path
 
-from .canonical import renderer_canonicalizer
+from .canonical import canonical_json, renderer_canonicalizer
 from .config import ConfigError, IntegrationStudy, expectation_errors, load_study
 from .paths import (
     DEFAULT_DB,
@@ -86,6 +86,9 @@ def command_plan(args):
     plan, _ = _load_plan(args)
     # Reads only: `mcrt plan` changes nothing on disk (`mcrt run` records the plan).
     store = _open_store(args, read_only=True) if Path(args.db).exists() else None
+    clash = store and _name_clash(store, plan.study)
+    if clash:
+        print(f"note: {clash}; `mcrt run` needs --replace", file=sys.stderr)
     workers = args.jobs or os.cpu_count() or 1
     summary = summarize_plan(store, plan, workers)
     basis = "from stored timings" if summary.estimate_measured else "assumed rate, no timings yet"
@@ -97,6 +100,40 @@ def command_plan(args):
     print(f"estimated time on {workers} workers: {format_seconds(summary.estimated_s)} ({basis})")
 
 
+def _name_clash(store, study) -> str | None:
+    """Why the study's name is taken, or None: a stored study of that name with another config."""
+    if store.study_id(study.name) is None:
+        return None
+    stored = store.study_config(study.name)
+    if canonical_json(stored) == canonical_json(study.raw):
+        return None
+    return f"name: a study named {study.name!r} with a different config is in the database"
+
+
+def command_studies(args):
+    from .studies import study_states
+
+    if args.action == "remove":
+        if not args.name:
+            _fail("studies remove", ["expected the NAME of the study to remove"])
+        store = _open_store(args)
+        if store.study_id(args.name) is None:
+            _fail("NAME", [f"no study named {args.name!r} in {args.db}"])
+        removed = store.remove_study(args.name)
+        print(f"removed study {args.name} ({removed} job links); its rendered results stay in "
+              f"{args.db}, reused by any study with the same jobs")
+        return
+    store = _open_store(args, read_only=True)
+    states = study_states(store)
+    rows = [["study", "kind", "done", "failed", "verdict"]] + [
+        [state.name, state.kind, f"{state.done}/{state.total}", str(state.failed), state.verdict]
+        for state in states]
+    widths = [max(len(row[i]) for row in rows) for i in range(len(rows[0]))]
+    for row in rows:
+        print("  ".join(value.ljust(width) for value, width in zip(row, widths, strict=True))
+              .rstrip())
+
+
 def command_run(args):
     from .executors import make_executor
     from .report import FORMATS, build_report, format_verdict
@@ -104,6 +141,10 @@ def command_run(args):
 
     plan, renderer = _load_plan(args)
     store = _open_store(args)
+    clash = _name_clash(store, plan.study)
+    if clash and not args.replace:
+        _fail(args.config, [clash + "; pass --replace to replace it (its rendered results stay "
+                            "and are reused), or give this config another name"])
     write_plan(store, plan)
     try:
         executor = make_executor(args.executor, args.jobs, args.scheduler)
@@ -244,6 +285,8 @@ def _parser():
     plan.set_defaults(handler=command_plan)
     run = with_config(commands.add_parser("run", help="render what is not done yet"))
     run.add_argument("--retry", action="store_true", help="rerun failed jobs too")
+    run.add_argument("--replace", action="store_true",
+                     help="replace a stored study of the same name that has another config")
     run.add_argument("--timeout", type=float, help="seconds per job before it is killed")
     run.add_argument("--executor", choices=["local", "dask"], default="local")
     run.add_argument("--scheduler", help="Dask scheduler address, tcp://HOST:PORT")
@@ -274,6 +317,11 @@ def _parser():
                           help="folder of the write-ups (default: the repository's results/)")
     write_up.add_argument("--renderer", help="mcrt-render whose version the write-up names")
     write_up.set_defaults(handler=command_write_up)
+    studies = with_db(commands.add_parser(
+        "studies", help="the studies in the database: jobs done, failed, verdict; or remove one"))
+    studies.add_argument("action", nargs="?", choices=["list", "remove"], default="list")
+    studies.add_argument("name", nargs="?", help="with remove: the study to remove")
+    studies.set_defaults(handler=command_studies)
     query = with_db(commands.add_parser("query", help="read-only SQL, parameters bound"))
     query.add_argument("sql")
     query.add_argument("--format", choices=["table", "csv", "json"], default="table",

@@ -499,6 +499,20 @@ class Store:
         rows = self.query("SELECT config_json FROM studies WHERE name = ?", (name,))
         return json.loads(rows[0]["config_json"])
 
+    def study_names(self) -> list[str]:
+        return [row["name"] for row in self.query("SELECT name FROM studies ORDER BY name")]
+
+    def remove_study(self, name: str) -> int:
+        """Forgets a study: its row and its links to jobs. Jobs, images and results stay, shared
+        by identity with any study (and any rerun) that has the same jobs. Returns the links
+        removed."""
+        with self.transaction() as db:
+            row = db.execute("SELECT id FROM studies WHERE name = ?", (name,)).fetchone()
+            removed = db.execute("DELETE FROM study_jobs WHERE study_id = ?",
+                                 (row["id"],)).rowcount
+            db.execute("DELETE FROM studies WHERE id = ?", (row["id"],))
+            return removed
+
     def study_id(self, name: str) -> int | None:
         rows = self.query("SELECT id FROM studies WHERE name = ?", (name,))
         return rows[0]["id"] if rows else None

@@ -12,8 +12,7 @@ from pathlib import Path
 
 from . import integrate_study, plot
 from .canonical import file_checksum
-from .config import INTEGRATE_KIND, parse_integration_study
-from .measurements import study_measurements
+from .config import INTEGRATE_KIND
 from .paths import REPO_ROOT
 from .report import (
     Report,
@@ -27,6 +26,7 @@ from .report import (
     slope_table,
 )
 from .store import Store
+from .studies import integration_study, measurements_of
 from .verdict import HOLDS, NOT, NOT_SETTLED, PART
 
 MARKS = {HOLDS: "✓", PART: "~", NOT: "✗", NOT_SETTLED: "?"}   # per expectation in the index
@@ -66,15 +66,15 @@ def _verdict_section(report: Report, reading: str) -> list[str]:
 def _measured(store: Store, study_name: str, config: dict,
               folder: Path) -> tuple[Report, list[Path]]:
     """The study's report and its plots (one convergence plot per integrand for integrals)."""
+    measurements = measurements_of(store, study_name, config)
+    report = judged(measurements, config["expectations"])
     if config.get("kind") != INTEGRATE_KIND:
-        report = judged(study_measurements(store, study_name), config["expectations"])
-        return report, plot.plot_study(store, report.measurements, folder)
-    study = parse_integration_study(config, Path(study_name))
-    measurements = integrate_study.integration_measurements(store, study)
+        return report, plot.plot_study(store, measurements, folder)
+    study = integration_study(study_name, config)
     plots = [plot.plot_convergence(integrate_study.for_integrand(measurements, study, name),
                                    folder / f"{study_name}-{name}-rmse-vs-n.png", "N points")
              for name in dict.fromkeys(config["integrands"])]
-    return judged(measurements, config["expectations"]), plots
+    return report, plots
 
 
 def write_study_report(store: Store, study_name: str, folder: Path, renderer_version: str,
