@@ -17,6 +17,7 @@ def cluster():
 
 def test_dask_run_matches_the_local_run(mcrt, cluster, tmp_path):
     config = tiny_study(name="furnace-dask", scene="furnace.gltf")
+    config["base_job"]["background"] = [1, 1, 1]   # the furnace's light: it has no emitter
     path = mcrt.write_config(config)
     mcrt.run("run", path, "--executor", "dask", "--scheduler", cluster.scheduler_address,
              "--no-plots")

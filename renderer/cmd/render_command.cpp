@@ -1,5 +1,6 @@
 #include "cmd/render_command.h"
 
+#include <algorithm>
 #include <chrono>
 #include <iostream>
 #include <thread>
@@ -48,6 +49,17 @@ PreparedJob prepare(const std::string& source) {
   return prepared;
 }
 
+// The loader's warnings, and one for a scene without an emitter: not an error (the background
+// may light it), but under a black one every image is black; the runner refuses that unless
+// the study allows it (docs/config.md).
+std::vector<std::string> scene_warnings(const SceneData& scene) {
+  std::vector<std::string> warnings = scene.warnings;
+  const bool lit = std::any_of(scene.triangle_material.begin(), scene.triangle_material.end(),
+                               [&](uint32_t m) { return scene.materials[m].is_emissive(); });
+  if (!lit) warnings.push_back("no emitter: no triangle has an emissive material");
+  return warnings;
+}
+
 nlohmann::json path_or_null(const std::optional<std::filesystem::path>& path) {
   return path ? nlohmann::json(path->string()) : nlohmann::json();
 }
@@ -63,7 +75,8 @@ int render_command(const std::vector<std::string>& args) {
     const Clock::time_point start = Clock::now();
     const PreparedJob prepared = prepare(args[0]);  // every input check, before any rendering
     const Job& job = prepared.job;
-    for (const std::string& warning : prepared.scene.warnings) std::cerr << "mcrt-render: warning: " << warning << "\n";
+    const std::vector<std::string> warnings = scene_warnings(prepared.scene);
+    for (const std::string& warning : warnings) std::cerr << "mcrt-render: warning: " << warning << "\n";
 
     Renderer renderer(job, prepared.scene);
     const unsigned threads = job.threads ? job.threads : std::max(1u, std::thread::hardware_concurrency());
@@ -93,7 +106,7 @@ int render_command(const std::vector<std::string>& args) {
         {"mrays_per_s", double(counters.rays()) / render_seconds * 1e-6},
         {"paths_per_s", double(counters.camera_paths) / render_seconds},
         {"outputs", {{"exr", path_or_null(job.output.exr)}, {"png", path_or_null(job.output.png)}}},
-        {"warnings", prepared.scene.warnings},
+        {"warnings", warnings},
     };
     if (prepared.reference) result["metrics"] = to_json(compare_images(image, *prepared.reference));
     std::cout << result.dump() << std::endl;

@@ -19,7 +19,7 @@ from .scene_bundle import SceneBundle, load_scene_bundle
 
 # expectations, slope_range and reading are the verdict's (runner/mcrt/verdict.py, docs/studies.md).
 STUDY_KEYS = {"name", "claim", "base_job", "axes", "variants", "seeds", "reference", "algorithm",
-              "expectations", "slope_range", "reading"}
+              "expectations", "slope_range", "reading", "allow_unlit"}
 REFERENCE_KEYS = {"spp", "sampler", "chunks", "seed_base"}
 # Job keys the runner sets on every job itself; a config may not set them.
 RUNNER_OWNED = {"threads": "set by the runner (one thread per job)",
@@ -374,6 +374,8 @@ def parse_study(raw, config_path: Path) -> Study:
     seed_base = reference.seed_base if reference else DEFAULT_SEED_BASE
     seeds = _check_seeds(raw.get("seeds"), seed_base, errors)
     algorithm_keys = _check_algorithm(raw.get("algorithm"), axes, variants, errors)
+    if not isinstance(raw.get("allow_unlit", False), bool):
+        errors.append(f"allow_unlit: expected true or false, got {_describe(raw['allow_unlit'])}")
     if "spp" not in axes and "spp" not in base_job and not (
             variants and all(isinstance(v, dict) and "spp" in v for v in variants)):
         errors.append("base_job.spp: set spp in base_job, axes or every variant (the report is "

@@ -6,6 +6,7 @@ job and means the runner never restates the renderer's rules."""
 
 import concurrent.futures
 import json
+from dataclasses import dataclass
 
 from .config import IntegrationStudy
 from .integrate_study import IntegrationTask, run_integration_task
@@ -45,16 +46,17 @@ def _without(job: dict, dotted: str) -> dict | None:
     return copy
 
 
-def _probe_errors(job: dict, provenance: dict, scene, renderer: str) -> list[str]:
-    """The renderer stops at a job's first bad key; to list them all, the bad key is dropped
-    and the job tried again until it passes or the error is not a droppable key."""
+def _probe(job: dict, provenance: dict, scene, renderer: str) -> tuple[list[str], list[str]]:
+    """(errors, the scene's warnings). The renderer stops at a job's first bad key; to list them
+    all, the bad key is dropped and the job tried again until it passes or the error is not a
+    droppable key."""
     errors = []
     probe = {key: value for key, value in job.items() if key != "scene"}
     probe["resolution"] = CHECK_RESOLUTION
     for _ in range(MAX_ERRORS_PER_JOB):
         outcome = run_render_task(RenderTask(0, probe, scene, None, renderer, 60))
         if outcome.exit_code == 0:
-            break
+            return errors, list((outcome.result or {}).get("warnings") or [])
         result = outcome.result or {}
         where = result.get("where", "")
         message = result.get("message") or outcome.failure_message()
@@ -69,7 +71,30 @@ def _probe_errors(job: dict, provenance: dict, scene, renderer: str) -> list[str
         probe = _without(probe, where)
         if probe is None:
             break
-    return errors
+    return errors, []
+
+
+NO_EMITTER = "no emitter"   # how the renderer's warning starts (renderer/cmd/render_command.cpp)
+
+
+def _unlit_errors(plan: PlannedStudy, warnings: list[str]) -> list[str]:
+    """A scene without an emitter under a black background renders black images only: refused
+    unless the config says `"allow_unlit": true`."""
+    if plan.study.raw.get("allow_unlit") or not any(w.startswith(NO_EMITTER) for w in warnings):
+        return []
+    for planned, _, _ in plan.jobs:
+        if not any(planned.job.get("background") or [0]):
+            where = config_key_path(planned.provenance, "background")
+            return [f"{where}: the scene has no emitter and the background is black, so every "
+                    f"image would be black; set a background, add an emissive material, or set "
+                    f"\"allow_unlit\": true in the config"]
+    return []
+
+
+@dataclass
+class JobCheck:
+    errors: list[str]     # "config.key.path: message", each once, in the order of the jobs
+    warnings: list[str]   # the scene's, from the renderer, each once
 
 
 def _integration_errors(study: IntegrationStudy, renderer: str) -> list[str]:
@@ -90,11 +115,12 @@ def _integration_errors(study: IntegrationStudy, renderer: str) -> list[str]:
     return errors
 
 
-def check_jobs_with_renderer(plan: PlannedStudy, renderer: str, workers: int) -> list[str]:
-    """Errors as "config.key.path: message", each once, in the order of the jobs."""
+def check_jobs_with_renderer(plan: PlannedStudy, renderer: str, workers: int) -> JobCheck:
     if isinstance(plan.study, IntegrationStudy):
-        return _integration_errors(plan.study, renderer)
+        return JobCheck(_integration_errors(plan.study, renderer), [])
     probes = list(_probe_jobs(plan))
     with concurrent.futures.ThreadPoolExecutor(max_workers=workers) as pool:
-        found = pool.map(lambda probe: _probe_errors(*probe, plan.study.scene, renderer), probes)
-        return list(dict.fromkeys(error for errors in found for error in errors))
+        found = list(pool.map(lambda probe: _probe(*probe, plan.study.scene, renderer), probes))
+    errors = list(dict.fromkeys(error for errors, _ in found for error in errors))
+    warnings = list(dict.fromkeys(warning for _, warnings in found for warning in warnings))
+    return JobCheck(errors + _unlit_errors(plan, warnings), warnings)
