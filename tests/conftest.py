@@ -9,7 +9,8 @@ import sys
 from pathlib import Path
 
 import pytest
-from mcrt.paths import REPO_ROOT
+
+REPO_ROOT = Path(__file__).resolve().parents[1]   # the checkout the tests run in
 
 SCENES = REPO_ROOT / "configs" / "scenes"
 

@@ -12,9 +12,8 @@ from types import SimpleNamespace
 
 import numpy as np
 import pytest
-from conftest import Mcrt, tiny_study
+from conftest import REPO_ROOT, Mcrt, tiny_study
 from mcrt import exr
-from mcrt.paths import REPO_ROOT
 from playwright.sync_api import sync_playwright
 
 CHROMIUM = "/usr/bin/chromium"   # Debian's package (scripts/setup.sh); never a downloaded build

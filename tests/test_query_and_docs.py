@@ -9,8 +9,7 @@ import re
 import shlex
 import subprocess
 
-from conftest import tiny_study
-from mcrt.paths import REPO_ROOT
+from conftest import REPO_ROOT, tiny_study
 
 DOCS = [REPO_ROOT / "README.md", *sorted((REPO_ROOT / "docs").glob("*.md"))]
 

@@ -1,4 +1,5 @@
-"""The `mcrt` command: plan, run, report, plot, query (docs/config.md has examples)."""
+"""The `mcrt` command: plan, run, report, plot, write-up, studies, query (each --help ends with
+an example; docs/config.md and docs/schema.md have more)."""
 
 import argparse
 import csv
@@ -8,10 +9,12 @@ import sqlite3
 import sys
 from pathlib import Path
 
+from . import __version__
 from .canonical import canonical_json, renderer_canonicalizer
 from .config import ConfigError, IntegrationStudy, expectation_errors, load_study
 from .paths import (
     DEFAULT_DB,
+    RENDERER_HELP,
     ResultsFolder,
     ResultsUnwritable,
     find_renderer,
@@ -38,7 +41,10 @@ def _load_plan(args):
     plan = plan_study(study, renderer_version(renderer), renderer_canonicalizer(str(renderer)))
     labels = sorted({planned.algorithm for planned, _, _ in plan.jobs})
     errors = expectation_errors(study.raw.get("expectations"), labels)
-    errors += check_jobs_with_renderer(plan, str(renderer), args.jobs or os.cpu_count() or 1)
+    check = check_jobs_with_renderer(plan, str(renderer), args.jobs or os.cpu_count() or 1)
+    for warning in check.warnings:   # the scene's: what the renderer ignored or repaired
+        print(f"warning: base_job.scene: {warning}", file=sys.stderr)
+    errors += check.errors
     if errors:
         _fail(args.config, errors)
     return plan, renderer
@@ -72,12 +78,13 @@ def command_write_up(args):
     for study in args.studies:
         if store.study_id(study) is None:
             _fail("STUDY", [f"no study named {study!r} in {args.db}"])
-    with report_files_unwritable(args.db, args.results):
+    results = args.results or ResultsFolder(args.db).root
+    with report_files_unwritable(args.db, results):
         for study in args.studies:
             command = f"scripts/run-studies.sh {study}"
-            print(write_study_report(store, study, args.results / study, version, command,
+            print(write_study_report(store, study, results / study, version, command,
                                      renderer))
-        print(write_index(args.results))
+        print(write_index(results))
 
 
 def command_plan(args):
@@ -237,8 +244,11 @@ def command_plot(args):
     store = _open_store(args, read_only=True)
     if store.study_id(args.study) is None:
         _fail("STUDY", [f"no study named {args.study!r} in {args.db}"])
-    with report_files_unwritable(args.db, Path(args.output)):
-        for path in plot_study(store, study_measurements(store, args.study), Path(args.output)):
+    # As `report --html` and `run`: beside the database unless -o says where.
+    folder = Path(args.output) if args.output else ResultsFolder(args.db).inside("plots",
+                                                                               args.study)
+    with report_files_unwritable(args.db, folder):
+        for path in plot_study(store, study_measurements(store, args.study), folder):
             print(path)
 
 
@@ -265,25 +275,64 @@ def command_query(args):
             print("  ".join(value.ljust(width) for value, width in zip(line, widths, strict=True)))
 
 
+def _version(renderer_option: str | None) -> str:
+    """This runner's version and the renderer's, which every job records: they are released
+    together (CMakeLists.txt's project() and mcrt/__init__.py), so a mismatch is named."""
+    try:
+        renderer = find_renderer(renderer_option)
+        found = renderer_version(renderer)
+    except (FileNotFoundError, RuntimeError) as error:
+        return f"mcrt {__version__}; no renderer: {error}"
+    note = "" if found == __version__ else f" (differs from mcrt {__version__}: rebuild one)"
+    return f"mcrt {__version__}; mcrt-render {found} at {renderer}{note}"
+
+
+class _VersionAction(argparse.Action):
+    def __init__(self, option_strings, dest, **kwargs):
+        super().__init__(option_strings, dest, nargs=0, help="print the versions and exit")
+
+    def __call__(self, parser, namespace, values, option_string=None):
+        print(_version(None))
+        parser.exit()
+
+
+# Each command's example, shown at the end of its --help.
+EXAMPLES = {
+    "plan": "mcrt plan configs/default.json          # jobs, what is done, estimated time",
+    "run": "mcrt run configs/default.json --jobs 2 --timeout 600",
+    "report": "mcrt report default --format csv > default.csv\n  mcrt report default --html",
+    "plot": "mcrt plot default                       # results/plots/default/*.png",
+    "write-up": "mcrt write-up default --results results",
+    "studies": "mcrt studies\n  mcrt studies remove old-try",
+    "query": "mcrt query \"SELECT algorithm, spp, AVG(rmse) FROM study_results WHERE study = ? "
+             "GROUP BY 1, 2\" default --format csv",
+}
+
+
 def _parser():
     parser = argparse.ArgumentParser(prog="mcrt", description=__doc__)
+    parser.add_argument("--version", action=_VersionAction)
     commands = parser.add_subparsers(dest="command", required=True)
+
+    def command(name: str, help_text: str):
+        return commands.add_parser(name, help=help_text, description=help_text,
+                                   epilog=f"example:\n  {EXAMPLES[name]}",
+                                   formatter_class=argparse.RawDescriptionHelpFormatter)
 
     def with_db(command):
         command.add_argument("--db", type=Path, default=DEFAULT_DB,
-                             help=f"SQLite database (default {DEFAULT_DB})")
+                             help=f"SQLite database (default {DEFAULT_DB}, in the working folder)")
         return command
 
     def with_config(command):
         command.add_argument("config", help="study config (JSON, docs/config.md)")
-        command.add_argument("--renderer", help="mcrt-render (default $MCRT_RENDER, then "
-                                                "build/bin/mcrt-render)")
+        command.add_argument("--renderer", help=RENDERER_HELP)
         command.add_argument("--jobs", type=int, help="parallel jobs (default: all cores)")
         return with_db(command)
 
-    plan = with_config(commands.add_parser("plan", help="job count, done count, time estimate"))
+    plan = with_config(command("plan", "job count, done count, time estimate; writes nothing"))
     plan.set_defaults(handler=command_plan)
-    run = with_config(commands.add_parser("run", help="render what is not done yet"))
+    run = with_config(command("run", "render what is not done yet"))
     run.add_argument("--retry", action="store_true", help="rerun failed jobs too")
     run.add_argument("--replace", action="store_true",
                      help="replace a stored study of the same name that has another config")
@@ -295,34 +344,35 @@ def _parser():
                      help="skip the study page (results/html/STUDY/index.html)")
     run.add_argument("--quiet", action="store_true", help="no progress bar")
     run.set_defaults(handler=command_run)
-    report = with_db(commands.add_parser("report", help="the study's table from the store"))
+    report = with_db(command("report", "the study's table from the store"))
     report.add_argument("study")
     report.add_argument("--format", choices=["md", "csv", "json"], default="md")
     report.add_argument("--per-seed", action="store_true", help="one row per finished job")
     report.add_argument("--html", action="store_true",
                         help="write the self-contained study page (docs/html-report.md)")
     report.add_argument("-o", "--output", help="folder for --html (default "
-                                               "results/html/STUDY beside the database)")
+                                               "html/STUDY beside the database)")
     report.add_argument("--all-seeds", action="store_true",
                         help="with --html: every seed in the viewer, not only the lowest")
     report.set_defaults(handler=command_report)
-    plot = with_db(commands.add_parser("plot", help="PNG figures of a study"))
+    plot = with_db(command("plot", "PNG figures of a study"))
     plot.add_argument("study")
-    plot.add_argument("-o", "--output", required=True, help="folder for the PNGs")
+    plot.add_argument("-o", "--output",
+                      help="folder for the PNGs (default plots/STUDY beside the database)")
     plot.set_defaults(handler=command_plot)
-    write_up = with_db(commands.add_parser(
-        "write-up", help="results/STUDY/report.md with verdict and plots, and results/README.md"))
+    write_up = with_db(command(
+        "write-up", "results/STUDY/report.md with verdict and plots, and results/README.md"))
     write_up.add_argument("studies", nargs="+", metavar="STUDY")
-    write_up.add_argument("--results", type=Path, default=DEFAULT_DB.parent,
-                          help="folder of the write-ups (default: the repository's results/)")
+    write_up.add_argument("--results", type=Path,
+                          help="folder of the write-ups (default: the database's folder)")
     write_up.add_argument("--renderer", help="mcrt-render whose version the write-up names")
     write_up.set_defaults(handler=command_write_up)
-    studies = with_db(commands.add_parser(
-        "studies", help="the studies in the database: jobs done, failed, verdict; or remove one"))
+    studies = with_db(command(
+        "studies", "the studies in the database: jobs done, failed, verdict; or remove one"))
     studies.add_argument("action", nargs="?", choices=["list", "remove"], default="list")
     studies.add_argument("name", nargs="?", help="with remove: the study to remove")
     studies.set_defaults(handler=command_studies)
-    query = with_db(commands.add_parser("query", help="read-only SQL, parameters bound"))
+    query = with_db(command("query", "read-only SQL, parameters bound (docs/schema.md)"))
     query.add_argument("sql")
     query.add_argument("--format", choices=["table", "csv", "json"], default="table",
                        help="aligned columns, CSV with a header, or one JSON object per row")

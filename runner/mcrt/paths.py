@@ -1,22 +1,30 @@
-"""Where things are: the repository, the renderer, the results folder and what may be written."""
+"""Where things are: the renderer, the results folder and what may be written. Defaults come from
+the working folder (a checkout, or any folder a user runs `mcrt` in) and flags, never from where
+the package is installed."""
 
 import contextlib
 import os
+import shutil
 import subprocess
 from pathlib import Path
 
-REPO_ROOT = Path(__file__).resolve().parents[2]
-DEFAULT_DB = REPO_ROOT / "results" / "mcrt.sqlite"
+DEFAULT_DB = Path("results") / "mcrt.sqlite"
+BUILT_RENDERER = Path("build") / "bin" / "mcrt-render"
+RENDERER_HELP = (f"mcrt-render (default $MCRT_RENDER, then {BUILT_RENDERER} in the working folder, "
+                 f"then mcrt-render on PATH)")
 
 
 def find_renderer(explicit: str | None) -> Path:
-    """--renderer PATH, else $MCRT_RENDER, else build/bin/mcrt-render in the repository."""
-    candidate = explicit or os.environ.get("MCRT_RENDER") or REPO_ROOT / "build/bin/mcrt-render"
+    """--renderer PATH, else $MCRT_RENDER, else build/bin/mcrt-render in the working folder,
+    else mcrt-render on PATH."""
+    on_path = shutil.which("mcrt-render")
+    candidate = explicit or os.environ.get("MCRT_RENDER") or (
+        BUILT_RENDERER if BUILT_RENDERER.is_file() or not on_path else on_path)
     path = Path(candidate).resolve()
     if not (path.is_file() and os.access(path, os.X_OK)):
         source = "--renderer" if explicit else "MCRT_RENDER" if os.environ.get("MCRT_RENDER") else (
             "default location")
-        raise FileNotFoundError(f"{source}: no executable mcrt-render at {path}")
+        raise FileNotFoundError(f"{source}: no executable mcrt-render at {path} ({RENDERER_HELP})")
     return path
 
 

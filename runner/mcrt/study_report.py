@@ -13,7 +13,6 @@ from pathlib import Path
 from . import integrate_study, plot
 from .canonical import file_checksum
 from .config import INTEGRATE_KIND
-from .paths import REPO_ROOT
 from .report import (
     Report,
     bias_table,
@@ -34,7 +33,7 @@ MARKS = {HOLDS: "✓", PART: "~", NOT: "✗", NOT_SETTLED: "?"}   # per expectat
 
 def _git_commit() -> str:
     def git(*args):
-        return subprocess.run(["git", *args], cwd=REPO_ROOT, capture_output=True, text=True,
+        return subprocess.run(["git", *args], capture_output=True, text=True,
                               check=False).stdout.strip()
 
     commit = git("rev-parse", "--short=12", "HEAD") or "unknown"

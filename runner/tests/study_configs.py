@@ -1,6 +1,8 @@
 """Study configs for tests: the repository's scenes and a minimal valid study."""
 
-from mcrt.paths import REPO_ROOT
+from pathlib import Path
+
+REPO_ROOT = Path(__file__).resolve().parents[2]   # the checkout the tests run in
 
 SCENES = REPO_ROOT / "configs" / "scenes"
 

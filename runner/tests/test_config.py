@@ -95,7 +95,7 @@ def test_not_json_reports_position(tmp_path):
 
 
 def test_default_config_is_valid():
-    from mcrt.paths import REPO_ROOT
+    from study_configs import REPO_ROOT
 
     study = load_study(REPO_ROOT / "configs" / "default.json")
     assert study.algorithm_keys == ["sampler", "integrator.nee"]
