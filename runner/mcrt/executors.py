@@ -1,9 +1,25 @@
-"""One scheduling interface in the concurrent.futures shape (submit, as_completed), with two
-implementations: a local pool of threads, each driving one mcrt-render subprocess, and a Dask
-cluster. The runner's loop is written once against this interface."""
+"""One scheduling interface in the concurrent.futures shape (submit, as_completed), the
+`Executor` protocol, with two implementations: a local pool of threads, each driving one
+mcrt-render subprocess, and a Dask cluster. The runner's loop is written once against it."""
 
 import concurrent.futures
 import os
+from collections.abc import Callable, Iterable, Iterator
+from typing import Any, Protocol, runtime_checkable
+
+
+@runtime_checkable
+class Executor(Protocol):
+    """What study_run's loop needs of a scheduler. `function` is module level (a Dask worker
+    imports it by name); futures answer `result()` as concurrent.futures.Future does."""
+
+    workers: int   # how many tasks the loop keeps in flight
+
+    def submit(self, function: Callable[..., Any], *args: Any) -> Any: ...
+
+    def as_completed(self, futures: Iterable[Any]) -> Iterator[Any]: ...
+
+    def close(self) -> None: ...
 
 
 class LocalExecutor:
@@ -46,7 +62,7 @@ class DaskExecutor:
         self._client.close()
 
 
-def make_executor(kind: str, workers: int | None, scheduler: str | None):
+def make_executor(kind: str, workers: int | None, scheduler: str | None) -> Executor:
     if kind == "local":
         return LocalExecutor(workers or os.cpu_count() or 1)
     if kind == "dask":

@@ -18,6 +18,7 @@ from tqdm import tqdm
 from . import exr
 from .canonical import file_checksum
 from .config import IntegrationStudy, ReferenceRecipe, Study, resolve_scene
+from .executors import Executor
 from .integrate_study import IntegrationTask, expand_points, run_integration_task
 from .jobs import Canonicalizer, PlannedJob, expand_jobs, job_identity
 from .paths import ResultsFolder, ResultsUnwritable, publish_bytes
@@ -204,7 +205,8 @@ class _Work:
 
 
 class StudyRunner:
-    def __init__(self, store: Store, folder: ResultsFolder, executor, options: RunOptions):
+    def __init__(self, store: Store, folder: ResultsFolder, executor: Executor,
+                 options: RunOptions):
         self.store, self.folder, self.executor, self.options = store, folder, executor, options
         self.runner = runner_token()
         self.lease_s = (options.timeout_s or DEFAULT_LEASE_S) + 60.0
