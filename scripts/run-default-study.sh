@@ -5,4 +5,4 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 
 bash scripts/setup.sh
-.venv/bin/mcrt run configs/default.json
+.venv/bin/mcrt run configs/default.json --replace   # the committed config owns its name
