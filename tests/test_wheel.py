@@ -11,7 +11,6 @@ import sysconfig
 
 from conftest import REPO_ROOT, tiny_study
 
-
 # Without the PYTHONPATH the tests run under, which points at the source tree's package.
 ENVIRONMENT = {key: value for key, value in os.environ.items() if key != "PYTHONPATH"}
 
