@@ -84,7 +84,9 @@ def test_full_results_folder_stops_with_one_line_and_a_rerun_finishes(mcrt, moun
     filler.write_bytes(b"\0" * (free.f_bavail * free.f_frsize - 192 * 1024))
     large = mcrt.write_config(tiny_study(axes={"spp": [1, 2, 4, 8, 16, 32]}, seeds=[0, 1, 2]),
                               "large.json")
-    stopped = mcrt.run("run", large, "--jobs", "2", "--no-plots", "--quiet", check=False)
+    # --replace: the larger config keeps the study's name, to reuse its results.
+    stopped = mcrt.run("run", large, "--jobs", "2", "--no-plots", "--quiet", "--replace",
+                       check=False)
     assert stopped.returncode == 1, stopped.stderr
     line = one_line(stopped.stderr, "mcrt: cannot write")
     assert "No space left on device" in line or "database or disk is full" in line, line
@@ -97,7 +99,7 @@ def test_full_results_folder_stops_with_one_line_and_a_rerun_finishes(mcrt, moun
     assert not list(mcrt.folder.rglob("*.tmp"))   # torn temporaries are removed, not left
     filler.unlink()
     kept = finished_results(mcrt)
-    mcrt.run("run", large, "--jobs", "2", "--no-plots", "--quiet")
+    mcrt.run("run", large, "--jobs", "2", "--no-plots", "--quiet", "--replace")
     assert_results_kept(mcrt, kept)
     assert study_jobs_done(mcrt) == 18
 
@@ -147,13 +149,13 @@ def test_read_only_results_folder_loses_nothing_and_a_rerun_finishes(mcrt, mount
     _mount("--bind", mcrt.db.parent, mcrt.db.parent)
     _mount("-o", "remount,bind,ro", mcrt.db.parent)
     larger = mcrt.write_config(tiny_study(axes={"spp": [1, 4, 16]}))
-    refused = mcrt.run("run", larger, "--no-plots", "--quiet", check=False)
+    refused = mcrt.run("run", larger, "--no-plots", "--quiet", "--replace", check=False)
     assert refused.returncode != 0
     assert str(mcrt.db) in one_line(refused.stderr, "readonly"), refused.stderr
     assert mcrt.db.read_bytes() == database
     assert "| algorithm | spp |" in mcrt.run("report", "tiny").stdout
     subprocess.run(["umount", mcrt.db.parent], check=True)
-    mcrt.run("run", larger, "--no-plots", "--quiet")
+    mcrt.run("run", larger, "--no-plots", "--quiet", "--replace")
     assert_results_kept(mcrt, before)
     assert study_jobs_done(mcrt) == 6
 

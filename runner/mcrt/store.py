@@ -289,8 +289,9 @@ class Store:
             verdict = [str(error)]
         if verdict != ["ok"]:
             self._db.close()
+            first = verdict[0].splitlines()[0]   # quick_check may say more, line by line
             raise DamagedDatabase(
-                f"not an intact SQLite database ({verdict[0]}); the file was left untouched: "
+                f"not an intact SQLite database ({first}); the file was left untouched: "
                 f"restore it from a backup, or move it aside and run again to start a new one "
                 f"(its jobs are then rendered again)")
 
