@@ -81,9 +81,10 @@ int render_command(const std::vector<std::string>& args) {
     const Clock::time_point start = Clock::now();
     const PreparedJob prepared = prepare(args[0]);  // every input check, before any rendering
     const Job& job = prepared.job;
-    for (const std::string& warning : prepared.scene.warnings) std::cerr << "mcrt-render: warning: " << warning << "\n";
-
     Renderer renderer(job, prepared.scene);
+    std::vector<std::string> warnings = prepared.scene.warnings;
+    warnings.insert(warnings.end(), renderer.lights().warnings().begin(), renderer.lights().warnings().end());
+    for (const std::string& warning : warnings) std::cerr << "mcrt-render: warning: " << warning << "\n";
     const unsigned threads = job.threads ? job.threads : std::max(1u, std::thread::hardware_concurrency());
     const Clock::time_point render_start = Clock::now();
     RenderCounters counters;
@@ -111,7 +112,7 @@ int render_command(const std::vector<std::string>& args) {
         {"mrays_per_s", double(counters.rays()) / render_seconds * 1e-6},
         {"paths_per_s", double(counters.camera_paths) / render_seconds},
         {"outputs", {{"exr", path_or_null(job.output.exr)}, {"png", path_or_null(job.output.png)}}},
-        {"warnings", prepared.scene.warnings},
+        {"warnings", warnings},
     };
     if (prepared.reference) result["metrics"] = to_json(compare_images(image, *prepared.reference));
     std::cout << result.dump() << std::endl;

@@ -91,6 +91,9 @@ IntegratorSettings parse_integrator(const nlohmann::json& v) {
   s.mis = reader.boolean("mis", s.mis);
   s.hemisphere = reader.choice("hemisphere", "cosine", {"cosine", "uniform"}) == "cosine" ? Hemisphere::cosine
                                                                                           : Hemisphere::uniform;
+  s.light_sampling = reader.choice("light_sampling", "area", {"area", "solid_angle"}) == "area"
+                         ? LightSampling::area
+                         : LightSampling::solid_angle;
   s.branching = static_cast<int>(reader.integer("branching", s.branching, 1, kMaxBranching));
   const nlohmann::json& roulette = reader.value("roulette");
   if (!roulette.is_null()) {
@@ -133,6 +136,7 @@ nlohmann::json canonical_json(const Job& job) {
                      {"nee", s.nee},
                      {"mis", s.mis},
                      {"hemisphere", hemisphere_name(s.hemisphere)},
+                     {"light_sampling", s.light_sampling == LightSampling::area ? "area" : "solid_angle"},
                      {"branching", s.branching},
                      {"roulette",
                       {{"mode", roulette_name(s.roulette.mode)},

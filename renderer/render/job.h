@@ -12,6 +12,9 @@
 namespace mcrt {
 
 enum class Hemisphere { cosine, uniform };
+// How NEE picks a point on the chosen triangle light: uniformly by area, or uniformly over the
+// solid angle it subtends (spherical triangle sampling, Arvo 1995).
+enum class LightSampling { area, solid_angle };
 enum class RouletteMode { off, fixed, albedo, throughput };
 
 struct RouletteSettings {
@@ -28,6 +31,7 @@ struct IntegratorSettings {
   // With nee: combine light and BSDF sampling by MIS; off = direct light by light sampling alone.
   bool mis = true;
   Hemisphere hemisphere = Hemisphere::cosine;
+  LightSampling light_sampling = LightSampling::area;
   int branching = 1;
   RouletteSettings roulette;
 };

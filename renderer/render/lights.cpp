@@ -1,15 +1,34 @@
 #include "render/lights.h"
 
 #include <algorithm>
+#include <limits>
 
 #include <glm/geometric.hpp>
 
 #include "render/sampling_math.h"
 
 namespace mcrt {
+namespace {
 
-Lights::Lights(const SceneData& scene, const EmbreeScene& geometry)
-    : light_of_triangle_(scene.triangles.size(), kNotALight) {
+// Solid-angle sampling only between these solid angles (pbrt-v4's MinSphericalSampleArea and
+// MaxSphericalSampleArea), by area outside them. Below 3e-4 sr the arcs of Arvo's construction
+// are so short that 1 - cos of them keeps only about three float digits, and a light that small
+// is sampled almost as well by area (r^2 and the cosines hardly vary over it). Above 6.22 sr
+// (2 pi is the whole hemisphere) the point sits nearly in the light's plane and the
+// construction divides by terms that vanish; MIS with BSDF sampling covers such lights well.
+constexpr float kMinSphericalArea = 3e-4f;
+constexpr float kMaxSphericalArea = 6.22f;
+
+// An emitter whose shortest edge spans fewer float steps than this at its coordinates has its
+// area, and so its power, rounded by more than about 1 %.
+constexpr float kMinEdgeInFloatSteps = 256.0f;
+
+float largest_coordinate(const glm::vec3& p) { return std::max({std::abs(p.x), std::abs(p.y), std::abs(p.z)}); }
+
+}  // namespace
+
+Lights::Lights(const SceneData& scene, const EmbreeScene& geometry, LightSampling sampling)
+    : sampling_(sampling), light_of_triangle_(scene.triangles.size(), kNotALight) {
   std::vector<double> power;
   std::vector<float> area;
   for (uint32_t t = 0; t < scene.triangles.size(); ++t) {
@@ -17,7 +36,7 @@ Lights::Lights(const SceneData& scene, const EmbreeScene& geometry)
     if (!material.is_emissive()) continue;
     const TriangleRecord& triangle = geometry.triangle(t);
     light_of_triangle_[t] = static_cast<uint32_t>(lights_.size());
-    lights_.push_back({triangle.p0, triangle.edge1, triangle.edge2, triangle.normal, material.emission, 0.0f,
+    lights_.push_back({triangle.p0, triangle.edge1, triangle.edge2, triangle.normal, material.emission, 0.0f, 0.0f,
                        material.double_sided, 0.0, 0.0});
     area.push_back(triangle.area);
     // Power of a Lambertian emitter: pi * L * area per emitting side.
@@ -30,8 +49,9 @@ Lights::Lights(const SceneData& scene, const EmbreeScene& geometry)
   for (size_t i = 0; i < lights_.size(); ++i) {
     running += power[i];
     cdf_.push_back(running / total);
-    const float choice = static_cast<float>(power[i] / total);
-    if (choice > 0.0f) lights_[i].area_pdf = choice / area[i];
+    lights_[i].choice = static_cast<float>(power[i] / total);
+    // Infinite for an area under about 1e-38: check_float_range warns of it.
+    if (lights_[i].choice > 0.0f) lights_[i].area_pdf = lights_[i].choice / static_cast<float>(area[i]);
   }
   cdf_.back() = 1.0;
   for (size_t i = 0; i < lights_.size(); ++i) {
@@ -40,6 +60,48 @@ Lights::Lights(const SceneData& scene, const EmbreeScene& geometry)
     // Lights without power are never chosen (upper_bound skips empty intervals).
     lights_[i].inverse_width = width > 0.0 ? 1.0 / width : 0.0;
   }
+  check_float_range(scene);
+}
+
+void Lights::check_float_range(const SceneData& scene) {
+  glm::vec3 low(std::numeric_limits<float>::max()), high(-std::numeric_limits<float>::max());
+  for (const glm::vec3& p : scene.positions) {
+    low = glm::min(low, p);
+    high = glm::max(high, p);
+  }
+  // The largest squared distance a shading point can have from a light, in double.
+  const glm::dvec3 extent = glm::dvec3(high) - glm::dvec3(low);
+  const double farthest_squared = glm::dot(extent, extent);
+  size_t rounded = 0, overflowing = 0;
+  for (const Light& light : lights_) {
+    if (!(light.choice > 0.0f)) continue;
+    const float shortest = std::sqrt(std::min({glm::dot(light.edge1, light.edge1), glm::dot(light.edge2, light.edge2),
+                                               glm::dot(light.edge2 - light.edge1, light.edge2 - light.edge1)}));
+    const float coordinate = std::max({largest_coordinate(light.p0), largest_coordinate(light.p0 + light.edge1),
+                                       largest_coordinate(light.p0 + light.edge2)});
+    rounded += shortest < kMinEdgeInFloatSteps * std::numeric_limits<float>::epsilon() * coordinate;
+    // The solid-angle pdf area_pdf * r^2 / cos, with a cosine down to 1e-3, must stay a float.
+    overflowing += !(double(light.area_pdf) * farthest_squared * 1e3 < std::numeric_limits<float>::max());
+  }
+  if (rounded > 0)
+    warnings_.push_back(std::to_string(rounded) +
+                        " emissive triangles too small for float at their coordinates (an edge under 256 float "
+                        "steps): their area and power are rounded by more than 1 %");
+  if (overflowing > 0)
+    warnings_.push_back(std::to_string(overflowing) +
+                        " emissive triangles so small that their light-sampling pdf overflows float: their direct "
+                        "light is lost");
+}
+
+Lights::SphericalTriangle Lights::spherical_triangle(const Light& light, const glm::vec3& p) const {
+  if (sampling_ != LightSampling::solid_angle) return {{}, {}, {}, 0.0f};
+  const glm::vec3 a = glm::normalize(light.p0 - p);
+  const glm::vec3 b = glm::normalize(light.p0 + light.edge1 - p);
+  const glm::vec3 c = glm::normalize(light.p0 + light.edge2 - p);
+  const float area = spherical_triangle_area(a, b, c);
+  // NaN (p on a vertex) fails both comparisons and falls back to area sampling.
+  const bool usable = area >= kMinSphericalArea && area <= kMaxSphericalArea;
+  return {a, b, c, usable ? area : 0.0f};
 }
 
 bool Lights::sample(const glm::vec3& p, glm::dvec2 u, LightSample& out) const {
@@ -47,9 +109,29 @@ bool Lights::sample(const glm::vec3& p, glm::dvec2 u, LightSample& out) const {
       std::min<size_t>(std::upper_bound(cdf_.begin(), cdf_.end(), u.x) - cdf_.begin(), lights_.size() - 1);
   const Light& light = lights_[index];
   // The rescaling stays in double: the light's interval of the CDF may be narrow.
-  const glm::vec2 b =
-      sample_triangle_barycentrics(unit_float((u.x - light.cdf_low) * light.inverse_width), unit_float(u.y));
-  const glm::vec3 point = light.p0 + b.x * light.edge1 + b.y * light.edge2;
+  const float u1 = unit_float((u.x - light.cdf_low) * light.inverse_width), u2 = unit_float(u.y);
+  const SphericalTriangle seen = spherical_triangle(light, p);
+  glm::vec3 point;
+  if (seen.area > 0.0f) {
+    // Where the sampled direction meets the light's triangle (Moller-Trumbore barycentrics),
+    // clamped onto it against rounding.
+    const glm::vec3 w = sample_spherical_triangle(seen.a, seen.b, seen.c, seen.area, u1, u2);
+    const glm::vec3 s1 = glm::cross(w, light.edge2);
+    const float divisor = glm::dot(s1, light.edge1);
+    if (divisor == 0.0f) return false;
+    const glm::vec3 from_p0 = p - light.p0;
+    float b1 = std::clamp(glm::dot(from_p0, s1) / divisor, 0.0f, 1.0f);
+    float b2 = std::clamp(glm::dot(w, glm::cross(from_p0, light.edge1)) / divisor, 0.0f, 1.0f);
+    if (b1 + b2 > 1.0f) {
+      const float sum = b1 + b2;
+      b1 /= sum;
+      b2 /= sum;
+    }
+    point = light.p0 + b1 * light.edge1 + b2 * light.edge2;
+  } else {
+    const glm::vec2 b = sample_triangle_barycentrics(u1, u2);
+    point = light.p0 + b.x * light.edge1 + b.y * light.edge2;
+  }
   const glm::vec3 to_light = point - p;
   const float distance_squared = glm::dot(to_light, to_light);
   if (!(distance_squared > 0.0f)) return false;
@@ -65,7 +147,7 @@ bool Lights::sample(const glm::vec3& p, glm::dvec2 u, LightSample& out) const {
   out.direction = wi;
   out.normal = normal;
   out.radiance = light.radiance;
-  out.pdf_solid_angle = solid_angle_pdf(light, distance_squared, cos_light);
+  out.pdf_solid_angle = solid_angle_pdf(light, distance_squared, cos_light, seen.area);
   return true;
 }
 
@@ -81,11 +163,14 @@ float Lights::pdf_solid_angle(uint32_t triangle, const glm::vec3& from, const gl
   const uint32_t index = light_of_triangle_[triangle];
   if (index == kNotALight || !(lights_[index].area_pdf > 0.0f)) return 0.0f;
   const Light& light = lights_[index];
+  // The same test sample() made from `from`, so both strategies' pdfs describe one estimator.
+  const float spherical_area = spherical_triangle(light, from).area;
+  if (spherical_area > 0.0f) return solid_angle_pdf(light, 0.0f, 0.0f, spherical_area);
   const glm::vec3 d = point - from;
   const float distance_squared = glm::dot(d, d);
   const float cos_light = std::abs(glm::dot(d, light.normal)) / std::sqrt(distance_squared);
   if (!(cos_light > 0.0f)) return 0.0f;
-  return solid_angle_pdf(light, distance_squared, cos_light);
+  return solid_angle_pdf(light, distance_squared, cos_light, 0.0f);
 }
 
 }  // namespace mcrt

@@ -1,13 +1,17 @@
 #pragma once
-// Area lights: every emissive triangle, chosen with probability proportional to its power and
-// sampled uniformly by area. Emission is one-sided (front face) unless the material is double-sided.
+// Area lights: every emissive triangle, chosen with probability proportional to its power, then
+// a point on it sampled uniformly by area or, with LightSampling::solid_angle, a direction
+// uniformly over the solid angle it subtends. Emission is one-sided (front face) unless the
+// material is double-sided.
 #include <cstdint>
+#include <string>
 #include <vector>
 
 #include <glm/vec2.hpp>
 #include <glm/vec3.hpp>
 
 #include "render/embree_scene.h"
+#include "render/job.h"
 #include "scene/scene_data.h"
 
 namespace mcrt {
@@ -22,7 +26,11 @@ struct LightSample {
 
 class Lights {
  public:
-  Lights(const SceneData& scene, const EmbreeScene& geometry);
+  Lights(const SceneData& scene, const EmbreeScene& geometry, LightSampling sampling = LightSampling::area);
+
+  // What the renderer cannot represent about these lights in float (a light too small for its
+  // coordinates, a pdf that overflows), each kind once with its count: for the result line.
+  const std::vector<std::string>& warnings() const { return warnings_; }
 
   // Whether there is anything to sample (emitters of zero total power are only hit, never sampled).
   bool empty() const { return cdf_.empty(); }
@@ -33,6 +41,8 @@ class Lights {
   // sample does both: u.x picks the light by power and is then rescaled within that light's
   // interval of the CDF to pick the point, so stratification of u carries over to the point
   // and direct lighting is a 2D problem per vertex (pixel 2D + light 2D = the chapter's 4D).
+  // By solid angle, the rescaled u picks a direction instead (Arvo 1995), which removes the
+  // 1/r^2 and cosine variation of area sampling near a light.
   bool sample(const glm::vec3& p, glm::dvec2 u, LightSample& out) const;
 
   // Radiance leaving triangle `triangle` toward direction `toward` (unit, pointing away from it).
@@ -48,16 +58,31 @@ class Lights {
     glm::vec3 p0, edge1, edge2;
     glm::vec3 normal;
     glm::vec3 radiance;
-    float area_pdf;  // probability of choosing this light / its area: the pdf per unit area
+    float choice;    // probability of choosing this light
+    float area_pdf;  // choice / area: the pdf per unit area
     bool double_sided;
     double cdf_low;          // where this light's interval of the CDF starts
     double inverse_width;    // 1 / the interval's width: rescales u.x into it without a division
   };
   static constexpr uint32_t kNotALight = ~0u;
-  // Solid-angle pdf of a point at squared distance `distance_squared` seen at cosine `cos_light`.
-  static float solid_angle_pdf(const Light& light, float distance_squared, float cos_light) {
+  // The light seen from a shading point: its vertices' directions and the solid angle they span.
+  struct SphericalTriangle {
+    glm::vec3 a, b, c;
+    float area;  // 0: sample by area here
+  };
+  // `light` as seen from `p`, with area 0 unless solid-angle sampling applies there.
+  SphericalTriangle spherical_triangle(const Light& light, const glm::vec3& p) const;
+  // Solid-angle pdf of a point at squared distance `distance_squared` seen at cosine `cos_light`,
+  // for the strategy that sampled it: by area, or by a solid angle `spherical_area` > 0.
+  static float solid_angle_pdf(const Light& light, float distance_squared, float cos_light, float spherical_area) {
+    if (spherical_area > 0.0f) return light.choice / spherical_area;
     return light.area_pdf * distance_squared / cos_light;
   }
+  // Fills warnings_ for lights whose size or pdf float cannot represent.
+  void check_float_range(const SceneData& scene);
+
+  LightSampling sampling_;
+  std::vector<std::string> warnings_;
 
   std::vector<Light> lights_;                // every emissive triangle
   std::vector<double> cdf_;                  // cumulative power over lights_, cdf_.back() == 1; empty if no power

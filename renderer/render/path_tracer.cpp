@@ -10,11 +10,6 @@
 namespace mcrt {
 namespace {
 
-float power_heuristic(float pdf, float other_pdf) {
-  const float a = pdf * pdf, b = other_pdf * other_pdf;
-  return a / (a + b);
-}
-
 bool is_black(const glm::vec3& v) { return v.x == 0.0f && v.y == 0.0f && v.z == 0.0f; }
 
 }  // namespace

@@ -8,7 +8,7 @@ Renderer::Renderer(const Job& job, const SceneData& scene)
     : job_(job),
       geometry_(scene),
       sampler_(make_sampler(job.sampler, "sampler", job.spp, job.seed)),
-      lights_(scene, geometry_),
+      lights_(scene, geometry_, job.integrator.light_sampling),
       camera_(scene.cameras.at(job.camera), int(job.width), int(job.height)),
       tracer_(scene, geometry_, lights_, *sampler_, job.integrator, glm::vec3(job.background)) {}
 

@@ -24,6 +24,7 @@ class Renderer {
   Film render(unsigned threads, RenderCounters& counters) const;
 
   EmbreeScene& geometry() { return geometry_; }
+  const Lights& lights() const { return lights_; }
 
  private:
   const Job& job_;

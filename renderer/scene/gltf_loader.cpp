@@ -166,6 +166,8 @@ class SceneBuilder {
   SceneData build() {
     walk_nodes(root_nodes());
     warnings_.add("triangles dropped: degenerate (zero area)", degenerate_triangles_);
+    warnings_.add("of them emissive, their light lost: too small for float at their coordinates",
+                  degenerate_emitters_);
     warnings_.add("triangles dropped: non-finite or absurd (|x| > 1e20) vertex",
                   non_finite_triangles_);
     warnings_.add("textures ignored", model_.textures.size());
@@ -304,6 +306,7 @@ class SceneBuilder {
       if (is_degenerate(scene_.positions[triangle.x], scene_.positions[triangle.y],
                         scene_.positions[triangle.z])) {
         ++degenerate_triangles_;
+        degenerate_emitters_ += scene_.materials[material].is_emissive();
         continue;
       }
       if (scene_.triangles.size() >= kMaxTriangles) {
@@ -382,6 +385,7 @@ class SceneBuilder {
   SceneData scene_;
   std::optional<uint32_t> default_slot_;
   size_t degenerate_triangles_ = 0;
+  size_t degenerate_emitters_ = 0;  // of those, emissive: a light too small for float at its place
   size_t non_finite_triangles_ = 0;
 };
 

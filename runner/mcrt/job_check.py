@@ -5,6 +5,7 @@ few milliseconds per job and means the runner never restates the renderer's rule
 
 import concurrent.futures
 import json
+import sys
 
 from .jobs import config_key_path
 from .study_run import PlannedStudy
@@ -42,16 +43,18 @@ def _without(job: dict, dotted: str) -> dict | None:
     return copy
 
 
-def _probe_errors(job: dict, provenance: dict, scene, renderer: str) -> list[str]:
-    """The renderer stops at a job's first bad key; to list them all, the bad key is dropped
-    and the job tried again until it passes or the error is not a droppable key."""
+def _probe_errors(job: dict, provenance: dict, scene, renderer: str) -> tuple[list[str], list[str]]:
+    """(errors, warnings). The renderer stops at a job's first bad key; to list them all, the
+    bad key is dropped and the job tried again until it passes or the error is not a droppable
+    key. The warnings are those of the render that passed (what the scene loses, e.g. a light
+    too small for float)."""
     errors = []
     probe = {key: value for key, value in job.items() if key != "scene"}
     probe["resolution"] = CHECK_RESOLUTION
     for _ in range(MAX_ERRORS_PER_JOB):
         outcome = run_render_task(RenderTask(0, probe, scene, None, renderer, 60))
         if outcome.exit_code == 0:
-            break
+            return errors, list((outcome.result or {}).get("warnings") or [])
         result = outcome.result or {}
         where = result.get("where", "")
         message = result.get("message") or outcome.failure_message()
@@ -66,12 +69,15 @@ def _probe_errors(job: dict, provenance: dict, scene, renderer: str) -> list[str
         probe = _without(probe, where)
         if probe is None:
             break
-    return errors
+    return errors, []
 
 
 def check_jobs_with_renderer(plan: PlannedStudy, renderer: str, workers: int) -> list[str]:
-    """Errors as "config.key.path: message", each once, in the order of the jobs."""
+    """Errors as "config.key.path: message", each once, in the order of the jobs. The
+    renderer's warnings are printed to stderr, each once."""
     probes = list(_probe_jobs(plan))
     with concurrent.futures.ThreadPoolExecutor(max_workers=workers) as pool:
-        found = pool.map(lambda probe: _probe_errors(*probe, plan.study.scene, renderer), probes)
-        return list(dict.fromkeys(error for errors in found for error in errors))
+        found = list(pool.map(lambda probe: _probe_errors(*probe, plan.study.scene, renderer), probes))
+    for warning in dict.fromkeys(warning for _, warnings in found for warning in warnings):
+        print(f"mcrt: warning: base_job.scene: {warning}", file=sys.stderr)
+    return list(dict.fromkeys(error for errors, _ in found for error in errors))

@@ -4,7 +4,7 @@ how noisy it still is.
 Two jobs share a reference when they estimate the same converged image. Everything in a job
 changes that image except the keys below, which only change how the same integral is estimated:
 the sampler, spp, seed and adaptive sampling (how sample points are chosen), the hemisphere pdf,
-branching and Russian roulette (unbiased by construction, Eq. 15.2/15.3), and next-event
+the light sampling strategy (area or solid angle: another pdf for the same light), branching and Russian roulette (unbiased by construction, Eq. 15.2/15.3), and next-event
 estimation. NEE is excluded too: with MIS (Veach 1997, ch. 9) light and BSDF sampling estimate the
 same direct-lighting integral, so the limit is unchanged. If an implementation made them differ,
 the noise-corrected error of one of the two would stop falling with spp, which the study reports
@@ -19,7 +19,8 @@ from .canonical import digest, flatten, set_path
 from .config import ReferenceRecipe
 
 IMAGE_INVARIANT_KEYS = ("sampler", "spp", "seed", "adaptive", "integrator.nee",
-                        "integrator.hemisphere", "integrator.branching", "integrator.roulette")
+                        "integrator.hemisphere", "integrator.light_sampling",
+                        "integrator.branching", "integrator.roulette")
 
 
 def converged_image_key(job: dict) -> dict:
