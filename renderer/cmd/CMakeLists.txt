@@ -2,6 +2,7 @@
 add_executable(mcrt-render
   bench_command.cpp
   compare_command.cpp
+  embree_bound.cpp
   main.cpp
   render_command.cpp
   sampling_commands.cpp

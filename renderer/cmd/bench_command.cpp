@@ -1,7 +1,6 @@
 #include "cmd/bench_command.h"
 
 #include <algorithm>
-#include <atomic>
 #include <charconv>
 #include <chrono>
 #include <cstdio>
@@ -11,6 +10,7 @@
 
 #include <sched.h>
 
+#include "cmd/embree_bound.h"
 #include "cmd/result_line.h"
 #include "render/job.h"
 #include "render/renderer.h"
@@ -27,6 +27,7 @@ struct BenchOptions {
   std::vector<std::string> scenes;
   uint32_t spp = 4;
   int repeats = 3;  // the median of these is reported: the machine is shared and noisy
+  double bound_seconds = 0.2;  // of tracing per ray kind and query in each bound measurement
 };
 
 int positive_integer(const std::string& flag, const std::string& text) {
@@ -44,6 +45,7 @@ BenchOptions parse_options(const std::vector<std::string>& args) {
     if (a == "--quick") {
       options.spp = 1;
       options.repeats = 1;
+      options.bound_seconds = 0.02;
     } else if ((a == "--spp" || a == "--scene" || a == "--repeats") && i + 1 < args.size()) {
       const std::string& v = args[++i];
       if (a == "--scene") {
@@ -102,18 +104,6 @@ void pinned_to(int cpu, Work&& work) {
   if (pin) sched_setaffinity(0, sizeof(saved), &saved);
 }
 
-// `rays` through bare Embree on `threads` threads, each taking an equal slice.
-void replay_on_threads(const EmbreeScene& geometry, const std::vector<RecordedRay>& rays, unsigned threads,
-                       bool packets) {
-  std::vector<std::jthread> pool;
-  std::atomic<uint64_t> hits{0};
-  for (unsigned t = 0; t < threads; ++t)
-    pool.emplace_back([&, t] {
-      const size_t begin = rays.size() * t / threads, end = rays.size() * (t + 1) / threads;
-      hits += packets ? geometry.replay_packets(rays, begin, end) : geometry.replay(rays, begin, end);
-    });
-}
-
 void bench_scene(const std::string& scene_path, const BenchOptions& options) {
   const Job job = parse_job({{"scene", scene_path},
                              {"resolution", {256, 256}},
@@ -130,32 +120,39 @@ void bench_scene(const std::string& scene_path, const BenchOptions& options) {
   RenderCounters recorded;
   renderer.render(1, recorded);
   renderer.geometry().record_rays(nullptr);
+  const EmbreeBound bare(renderer.geometry().handle(), rays);
 
-  std::printf("%-8s %14s %12s %16s %10s %18s %16s\n", "threads", "paths/s", "Mrays/s", "bare Mrays/s", "fraction",
-              "bare x16 Mrays/s", "bound paths/s");
+  std::printf("%-8s %12s %9s %14s %14s %14s %14s %14s %9s\n", "threads", "paths/s", "Mrays/s", "camera x16",
+              "bounce x1", "bounce x16", "shadow x16", "bound paths/s", "fraction");
   for (unsigned threads : {1u, 2u}) {
-    std::vector<double> render_times, replay_times, packet_replay_times, fractions;
+    std::vector<double> render_times, fractions;
+    std::vector<KindRates> rates;
     RenderCounters counters;
     pinned_to(threads == 1 ? one_thread_cpu() : -1, [&] {
       for (int r = 0; r < options.repeats; ++r) {
         counters = RenderCounters{};
         render_times.push_back(seconds_of([&] { renderer.render(threads, counters); }));
-        // Bare Embree on the same rays, split over the same number of threads: one ray per call
-        // (the baseline), then in packets for context.
-        replay_times.push_back(seconds_of([&] { replay_on_threads(renderer.geometry(), rays, threads, false); }));
-        packet_replay_times.push_back(seconds_of([&] { replay_on_threads(renderer.geometry(), rays, threads, true); }));
+        // Bare Embree on the same rays, split over the same number of threads.
+        rates.push_back(bare.measure(threads, options.bound_seconds));
         // Paired within a repeat, so that load on the shared machine drifting between repeats cancels.
-        fractions.push_back((counters.rays() / render_times.back()) / (rays.size() / replay_times.back()));
+        fractions.push_back(counters.camera_paths / render_times.back() /
+                            bound_paths_per_second(rates.back(), bare.mix(), recorded.camera_paths));
       }
     });
     const double render_s = median(render_times);
-    // What any renderer tracing this ray mix with this Embree could reach if shading were free:
-    // the faster bare replay's rays/s over the mix's rays per camera path.
-    const double bare_best_s = std::min(median(replay_times), median(packet_replay_times));
-    std::printf("%-8u %14.0f %12.2f %16.2f %9.0f%% %18.2f %16.0f\n", threads, counters.camera_paths / render_s,
-                counters.rays() / render_s * 1e-6, rays.size() / median(replay_times) * 1e-6,
-                100.0 * median(fractions), rays.size() / median(packet_replay_times) * 1e-6,
-                recorded.camera_paths / bare_best_s);
+    // Each kind's median rate; the bound from those, what any renderer tracing this ray mix with
+    // this Embree could reach if all else were free.
+    auto median_of = [&](double KindRates::*rate) {
+      std::vector<double> v;
+      for (const KindRates& r : rates) v.push_back(r.*rate);
+      return median(v);
+    };
+    const KindRates typical{median_of(&KindRates::camera_x16), median_of(&KindRates::bounce_x1),
+                            median_of(&KindRates::bounce_x16), median_of(&KindRates::shadow_x16)};
+    std::printf("%-8u %12.0f %9.2f %14.2f %14.2f %14.2f %14.2f %14.0f %8.0f%%\n", threads,
+                counters.camera_paths / render_s, counters.rays() / render_s * 1e-6, typical.camera_x16 * 1e-6,
+                typical.bounce_x1 * 1e-6, typical.bounce_x16 * 1e-6, typical.shadow_x16 * 1e-6,
+                bound_paths_per_second(typical, bare.mix(), recorded.camera_paths), 100.0 * median(fractions));
   }
   std::printf("ray mix: %llu camera, %llu bounce, %llu shadow rays per frame\n",
               (unsigned long long)recorded.camera_rays, (unsigned long long)recorded.bounce_rays,

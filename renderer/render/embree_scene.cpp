@@ -1,6 +1,5 @@
 #include "render/embree_scene.h"
 
-#include <algorithm>
 #include <chrono>
 #include <limits>
 #include <stdexcept>
@@ -32,6 +31,8 @@ RTCRay make_ray(const glm::vec3& origin, const glm::vec3& direction, float tfar)
   return ray;
 }
 
+}  // namespace
+
 RTCRayHit make_ray_hit(const glm::vec3& origin, const glm::vec3& direction) {
   RTCRayHit ray_hit;
   ray_hit.ray = make_ray(origin, direction, std::numeric_limits<float>::infinity());
@@ -40,7 +41,6 @@ RTCRayHit make_ray_hit(const glm::vec3& origin, const glm::vec3& direction) {
   return ray_hit;
 }
 
-// Lane `lane` of a packet, the counterpart of make_ray.
 void set_lane(RTCRay16& packet, int lane, const glm::vec3& origin, const glm::vec3& direction, float tfar) {
   packet.org_x[lane] = origin.x;
   packet.org_y[lane] = origin.y;
@@ -55,8 +55,6 @@ void set_lane(RTCRay16& packet, int lane, const glm::vec3& origin, const glm::ve
   packet.time[lane] = 0.0f;
   packet.id[lane] = unsigned(lane);
 }
-
-}  // namespace
 
 EmbreeScene::EmbreeScene(const SceneData& scene) {
   const auto start = std::chrono::steady_clock::now();
@@ -105,7 +103,7 @@ EmbreeScene::~EmbreeScene() {
 }
 
 bool EmbreeScene::intersect(const glm::vec3& origin, const glm::vec3& direction, SurfaceHit& hit) const {
-  if (ray_log_) ray_log_->push_back({origin, direction, false});
+  if (ray_log_) ray_log_->push_back({origin, direction, RayKind::bounce});
   RTCIntersectContext context;
   rtcInitIntersectContext(&context);
   RTCRayHit ray_hit = make_ray_hit(origin, direction);
@@ -122,7 +120,7 @@ void EmbreeScene::intersect(const glm::vec3* origins, const glm::vec3* direction
   for (int i = 0; i < kPacketSize; ++i) {
     // Unused lanes repeat lane 0 so that they hold finite numbers; `valid` switches them off.
     const int lane = i < count ? i : 0;
-    if (i < count && ray_log_) ray_log_->push_back({origins[i], directions[i], false});
+    if (i < count && ray_log_) ray_log_->push_back({origins[i], directions[i], RayKind::camera});
     valid[i] = i < count ? -1 : 0;
     set_lane(packet.ray, i, origins[lane], directions[lane], std::numeric_limits<float>::infinity());
     packet.hit.geomID[i] = RTC_INVALID_GEOMETRY_ID;
@@ -149,7 +147,7 @@ void EmbreeScene::occluded(const Segment* segments, int count, bool* occluded) c
   for (int i = 0; i < kPacketSize; ++i) {
     // Unused lanes repeat lane 0 so that they hold finite numbers; `valid` switches them off.
     const Segment& s = segments[i < count ? i : 0];
-    if (i < count && ray_log_) ray_log_->push_back({s.from, s.to - s.from, true});
+    if (i < count && ray_log_) ray_log_->push_back({s.from, s.to - s.from, RayKind::shadow});
     valid[i] = i < count ? -1 : 0;
     // Unnormalized direction: t = 1 is `to`.
     set_lane(rays, i, s.from, s.to - s.from, 1.0f);
@@ -158,59 +156,6 @@ void EmbreeScene::occluded(const Segment* segments, int count, bool* occluded) c
   rtcInitIntersectContext(&context);
   rtcOccluded16(valid, scene_, &context, &rays);
   for (int i = 0; i < count; ++i) occluded[i] = rays.tfar[i] < 0.0f;  // Embree sets tfar to -inf on a hit
-}
-
-uint64_t EmbreeScene::replay(const std::vector<RecordedRay>& rays, size_t begin, size_t end) const {
-  RTCIntersectContext context;
-  rtcInitIntersectContext(&context);
-  uint64_t hits = 0;
-  for (size_t i = begin; i < end; ++i) {
-    const RecordedRay& r = rays[i];
-    if (r.shadow) {
-      RTCRay ray = make_ray(r.origin, r.direction, 1.0f);
-      rtcOccluded1(scene_, &context, &ray);
-      hits += ray.tfar < 0.0f;
-    } else {
-      RTCRayHit ray_hit = make_ray_hit(r.origin, r.direction);
-      rtcIntersect1(scene_, &context, &ray_hit);
-      hits += ray_hit.hit.geomID != RTC_INVALID_GEOMETRY_ID;
-    }
-  }
-  return hits;
-}
-
-uint64_t EmbreeScene::replay_packets(const std::vector<RecordedRay>& rays, size_t begin, size_t end) const {
-  Segment segments[kPacketSize];
-  glm::vec3 origins[kPacketSize], directions[kPacketSize];
-  int shadow_count = 0, closest_count = 0;
-  uint64_t hits = 0;
-  auto trace_shadows = [&] {
-    bool occluded_lanes[kPacketSize];
-    occluded(segments, shadow_count, occluded_lanes);
-    hits += std::count(occluded_lanes, occluded_lanes + shadow_count, true);
-    shadow_count = 0;
-  };
-  auto trace_closest = [&] {
-    SurfaceHit surface_hits[kPacketSize];
-    bool found[kPacketSize];
-    intersect(origins, directions, closest_count, false, surface_hits, found);  // camera and bounce rays mixed
-    hits += std::count(found, found + closest_count, true);
-    closest_count = 0;
-  };
-  for (size_t i = begin; i < end; ++i) {
-    const RecordedRay& r = rays[i];
-    if (r.shadow) {
-      segments[shadow_count++] = Segment{r.origin, r.origin + r.direction};
-      if (shadow_count == kPacketSize) trace_shadows();
-    } else {
-      origins[closest_count] = r.origin;
-      directions[closest_count++] = r.direction;
-      if (closest_count == kPacketSize) trace_closest();
-    }
-  }
-  if (shadow_count > 0) trace_shadows();
-  if (closest_count > 0) trace_closest();
-  return hits;
 }
 
 }  // namespace mcrt

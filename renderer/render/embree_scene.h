@@ -11,11 +11,18 @@
 
 namespace mcrt {
 
+// The three kinds of ray the path tracer casts, each through its own query.
+enum class RayKind : uint8_t {
+  camera,  // closest hit to infinity, in coherent packets
+  bounce,  // closest hit to infinity, one at a time
+  shadow,  // occlusion of origin + t * direction, t in (0, 1)
+};
+
 // A ray as the renderer cast it, for replaying the same mix through bare Embree (bench).
 struct RecordedRay {
   glm::vec3 origin;
   glm::vec3 direction;
-  bool shadow;  // rtcOccluded1 to t = 1, else rtcIntersect1 to infinity
+  RayKind kind;
 };
 
 // What shading needs of one triangle, in one record: a hit costs one cache line on a
@@ -36,6 +43,11 @@ struct Segment {
 
 // Camera and shadow rays go to Embree this many at a time (rtcIntersect16, rtcOccluded16).
 inline constexpr int kPacketSize = 16;
+
+// A ray from `origin` along `direction` to infinity with no hit yet, for rtcIntersect1.
+RTCRayHit make_ray_hit(const glm::vec3& origin, const glm::vec3& direction);
+// Lane `lane` of a packet: origin + t * direction, t in (0, tfar).
+void set_lane(RTCRay16& packet, int lane, const glm::vec3& origin, const glm::vec3& direction, float tfar);
 
 struct SurfaceHit {
   uint32_t triangle;
@@ -68,12 +80,8 @@ class EmbreeScene {
 
   // Appends every ray cast from now on to `log` (nullptr stops). Single-threaded use only.
   void record_rays(std::vector<RecordedRay>* log) { ray_log_ = log; }
-  // The same rays through bare rtcIntersect1/rtcOccluded1 with nothing else: the bench's baseline.
-  // Returns the number of hits, so the work cannot be optimized away.
-  uint64_t replay(const std::vector<RecordedRay>& rays, size_t begin, size_t end) const;
-  // The same rays through rtcIntersect16/rtcOccluded16, each kind gathered kPacketSize at a time
-  // in recorded order: what packets alone would give, for context.
-  uint64_t replay_packets(const std::vector<RecordedRay>& rays, size_t begin, size_t end) const;
+  // The committed Embree scene, for the bench's bare replay of recorded rays.
+  RTCScene handle() const { return scene_; }
 
  private:
   // The hit at barycentrics (u, v) of `triangle`, its point interpolated from the vertices.
