@@ -32,7 +32,7 @@ def mse_over_unlit_pixels(renderer, job, reference, mask, output: Path) -> float
     job = dict(job, output={"exr": str(output)})
     subprocess.run([renderer, "render", "-"], input=json.dumps(job), capture_output=True,
                    text=True, check=True)
-    return float(((exr.read_rgb(output) - reference)[mask] ** 2).mean())
+    return float(((exr.read_rgb(str(output)) - reference)[mask] ** 2).mean())
 
 
 def main():
