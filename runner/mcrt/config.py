@@ -10,7 +10,9 @@ import re
 from dataclasses import dataclass, field
 from pathlib import Path
 
+from .json_depth import nesting_depth_error
 from .measurements import slope_range_errors
+from .quoting import quote
 from .scene_bundle import SceneBundle, load_scene_bundle
 from .verdict import expectation_errors
 
@@ -68,7 +70,7 @@ def _is_int(value) -> bool:
 
 
 def _describe(value) -> str:
-    return json.dumps(value) if not isinstance(value, str) else repr(value)
+    return quote(value)
 
 
 def _check_spp(where: str, value, errors: list[str]) -> None:
@@ -147,7 +149,7 @@ def _check_variants(variants, axes: dict, errors: list[str]) -> list[dict]:
             errors.append(f"{where}.name: expected a name matching {NAME_PATTERN.pattern}, got "
                           f"{_describe(name)}")
         elif name in names:
-            errors.append(f"{where}.name: {name!r} is used twice")
+            errors.append(f"{where}.name: {quote(name)} is used twice")
         names.add(name)
         fragment = {k: v for k, v in variant.items() if k != "name"}
         _check_job_fragment(where, fragment, errors)
@@ -215,7 +217,7 @@ def _check_algorithm(algorithm, axes: dict, variants: list, errors: list[str]) -
         return varying
     for index, key in enumerate(algorithm):
         if key not in varying:
-            errors.append(f"algorithm[{index}]: {key!r} is not a varying key (one of "
+            errors.append(f"algorithm[{index}]: {quote(key)} is not a varying key (one of "
                           f"{', '.join(varying) or 'none'}; spp and seed never are)")
     return algorithm
 
@@ -281,9 +283,14 @@ def parse_study(raw, config_path: Path) -> Study:
 def load_study(config_path) -> Study:
     config_path = Path(config_path).resolve()
     try:
-        raw = json.loads(config_path.read_text())
+        text = config_path.read_text()
     except FileNotFoundError:
         raise ConfigError([f"{config_path}: config file does not exist"]) from None
+    depth_problem = nesting_depth_error(text)
+    if depth_problem:
+        raise ConfigError([f"{config_path}: {depth_problem}"])
+    try:
+        raw = json.loads(text)
     except json.JSONDecodeError as error:
         raise ConfigError([f"{config_path}: not JSON (line {error.lineno}, column "
                            f"{error.colno}: {error.msg})"]) from None

@@ -20,6 +20,7 @@ from .canonical import digest
 from .config import NAME_PATTERN
 from .jobs import describe_value
 from .measurements import Measurements, SeedResult, aggregate, slope_range_errors
+from .quoting import quote
 from .store import Store
 from .verdict import expectation_errors
 from .worker import version_mismatch_message
@@ -34,8 +35,8 @@ MAX_COUNT = 1 << 20
 def is_integration_config(path) -> bool:
     try:
         raw = json.loads(Path(path).read_text())
-    except (OSError, json.JSONDecodeError):
-        return False   # load_study reports the problem with the file
+    except (OSError, json.JSONDecodeError, RecursionError):
+        return False   # load_study reports the problem with the file (a deep one too)
     return isinstance(raw, dict) and raw.get("kind") == KIND
 
 
@@ -91,7 +92,7 @@ def _list_of(raw: dict, key: str, check, errors: list[str]) -> list:
     for index, value in enumerate(values):
         problem = check(value)
         if problem:
-            errors.append(f"{key}[{index}]: {problem}, got {json.dumps(value)}")
+            errors.append(f"{key}[{index}]: {problem}, got {quote(value)}")
     return values
 
 
@@ -99,7 +100,9 @@ def _sampler_problem(value) -> str | None:
     if not (isinstance(value, dict) and isinstance(value.get("type"), str)):
         return "expected a sampler object with a `type` (docs/samplers.md)"
     unknown = sorted(set(value) - SAMPLER_KEYS)
-    return f"unknown key {unknown[0]!r} (integrate takes type and randomize)" if unknown else None
+    if not unknown:
+        return None
+    return f"unknown key {quote(unknown[0])} (integrate takes type and randomize)"
 
 
 def parse_integration_study(raw: dict, path: Path) -> tuple[IntegrationStudy | None, list[str]]:
@@ -108,7 +111,7 @@ def parse_integration_study(raw: dict, path: Path) -> tuple[IntegrationStudy | N
               for key in sorted(set(raw) - KEYS)]
     name = raw.get("name")
     if not (isinstance(name, str) and NAME_PATTERN.match(name)):
-        errors.append(f"name: expected a name matching {NAME_PATTERN.pattern}, got {name!r}")
+        errors.append(f"name: expected a name matching {NAME_PATTERN.pattern}, got {quote(name)}")
     if not (isinstance(raw.get("claim"), str) and raw["claim"].strip()):
         errors.append("claim: expected the chapter's claim this study tests, as text")
     integrands = _list_of(raw, "integrands", lambda v: None if isinstance(v, str)
@@ -120,7 +123,8 @@ def parse_integration_study(raw: dict, path: Path) -> tuple[IntegrationStudy | N
                      else "expected an integer >= 0", errors)
     trials = raw.get("trials", 8)
     if not (_is_int(trials) and trials >= 2):
-        errors.append(f"trials: expected an integer >= 2 (the MSE needs a spread), got {trials!r}")
+        errors.append(f"trials: expected an integer >= 2 (the MSE needs a spread), got "
+                      f"{quote(trials)}")
     slope_range = raw.get("slope_range")
     errors += slope_range_errors(slope_range)
     if errors:

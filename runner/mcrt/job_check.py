@@ -8,8 +8,9 @@ import json
 import sys
 
 from .jobs import config_key_path
+from .quoting import short
 from .study_run import PlannedStudy
-from .worker import RenderTask, run_render_task
+from .worker import MESSAGE_LIMIT, RenderTask, run_render_task
 
 CHECK_RESOLUTION = [1, 1]
 
@@ -57,7 +58,7 @@ def _probe_errors(job: dict, provenance: dict, scene, renderer: str) -> tuple[li
             return errors, list((outcome.result or {}).get("warnings") or [])
         result = outcome.result or {}
         where = result.get("where", "")
-        message = result.get("message") or outcome.failure_message()
+        message = short(str(result.get("message") or outcome.failure_message()), MESSAGE_LIMIT)
         message = message.removeprefix(f"{where}: ") if where else message
         if result.get("status") != "input_error":
             errors.append(f"base_job: a 1x1 test render failed: {message}")

@@ -19,6 +19,7 @@ from scipy import stats
 
 from . import exr
 from .canonical import get_path
+from .quoting import quote
 from .store import Store
 
 # Per-seed metrics a study may have, each lower-is-better; a study shows those its results hold.
@@ -177,7 +178,7 @@ def slope_range_errors(slope_range) -> list[str]:
             isinstance(v, int) and not isinstance(v, bool) for v in slope_range)
             and 0 < slope_range[0] < slope_range[1]):
         return []
-    return [f"slope_range: expected [lowest N, highest N], integers, got {slope_range!r}"]
+    return [f"slope_range: expected [lowest N, highest N], integers, got {quote(slope_range)}"]
 
 
 def ranking_metric(config: dict) -> str:

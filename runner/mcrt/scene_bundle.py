@@ -1,11 +1,33 @@
 """A scene as bytes: the glTF file and the buffers/images it names, so that a worker on another
-machine can render it without a shared file system, and so that identity follows content."""
+machine can render it without a shared file system, and so that identity follows content.
 
+Scenes are untrusted (docs/robustness.md): every external URI of a buffer or image, in a .gltf
+and in a .glb alike, must be a relative path that stays inside the scene file's folder, also
+after symlinks are resolved; a `data:` URI must be one the glTF library decodes in memory (it
+reads any other `data:` text as a file path). Nothing else is opened, and a bundle writes only
+below the folder it is unpacked into."""
+
+import base64
+import binascii
 import hashlib
 import json
+import posixpath
+import re
+import struct
 from dataclasses import dataclass
 from pathlib import Path
 from urllib.parse import unquote
+
+from .json_depth import nesting_depth_error
+from .quoting import quote
+
+GLB_MAGIC = b"glTF"   # glTF 2.0 spec 4.4.2; the renderer tells the formats apart the same way
+GLB_JSON_CHUNK = 0x4E4F534A
+# The data: URI headers tinygltf decodes (IsDataURI); any other `data:` URI it opens as a path.
+DATA_URI_HEADERS = ("data:application/octet-stream;base64,", "data:application/gltf-buffer;base64,",
+                    "data:image/jpeg;base64,", "data:image/png;base64,", "data:image/bmp;base64,",
+                    "data:image/gif;base64,", "data:text/plain;base64,")
+_SCHEME = re.compile(r"^[A-Za-z][A-Za-z0-9+.-]*:")
 
 
 @dataclass(frozen=True)
@@ -15,50 +37,109 @@ class SceneBundle:
 
     @property
     def digest(self) -> str:
-        sha = hashlib.sha256()
-        for name in sorted(self.files):
+        """Every byte the renderer reads, and the names the scene uses for its external files;
+        not the scene file's own name, so renaming or moving a scene reruns nothing."""
+        sha = hashlib.sha256(b"main\0" + hashlib.sha256(self.files[self.main_name]).digest())
+        for name in sorted(set(self.files) - {self.main_name}):
             sha.update(name.encode() + b"\0" + hashlib.sha256(self.files[name]).digest())
         return sha.hexdigest()[:32]
 
     def write_into(self, folder: Path) -> Path:
+        """Writes the files below `folder`; refuses (ValueError) any that would land outside."""
+        root = Path(folder).resolve()
         for name, data in self.files.items():
-            target = folder / name
+            target = root / name
+            if not target.resolve().is_relative_to(root):
+                raise ValueError(f"scene file {quote(name)} would be written outside {root}")
             target.parent.mkdir(parents=True, exist_ok=True)
             target.write_bytes(data)
-        return folder / self.main_name
+        return root / self.main_name
 
 
-def _external_uris(gltf_text: bytes) -> list[str]:
-    """URIs of buffers and images that are files, not embedded data: URIs (glTF 2.0 §3.6.1)."""
-    document = json.loads(gltf_text)
-    uris = []
+def _glb_json(data: bytes) -> bytes:
+    """The JSON chunk of a binary glTF (header: magic, version, length; then chunks)."""
+    if len(data) < 20:
+        raise ValueError("binary glTF shorter than its 20-byte header")
+    chunk_length, chunk_type = struct.unpack_from("<II", data, 12)
+    if chunk_type != GLB_JSON_CHUNK or 20 + chunk_length > len(data):
+        raise ValueError("binary glTF without a JSON first chunk")
+    return data[20:20 + chunk_length]
+
+
+def _document(data: bytes) -> dict:
+    text = (_glb_json(data) if data[:4] == GLB_MAGIC else data).decode("utf-8")
+    problem = nesting_depth_error(text)
+    if problem:
+        raise ValueError(f"the glTF JSON is {problem}")
+    document = json.loads(text)
+    if not isinstance(document, dict):
+        raise ValueError("the glTF JSON is not an object")
+    return document
+
+
+def _uris(document: dict):
+    """(where, uri) of every buffer and image that has one (glTF 2.0 §3.6.1, §3.8.4)."""
     for section in ("buffers", "images"):
-        for entry in document.get(section, []):
+        entries = document.get(section, [])
+        for index, entry in enumerate(entries if isinstance(entries, list) else []):
             uri = entry.get("uri") if isinstance(entry, dict) else None
-            if isinstance(uri, str) and not uri.startswith("data:"):
-                uris.append(uri)
-    return uris
+            if uri is not None:
+                yield f"{section}[{index}].uri", uri
+
+
+def _check_data_uri(uri: str) -> str | None:
+    """None for a data: URI the glTF library decodes in memory, else what is wrong with it."""
+    header = next((h for h in DATA_URI_HEADERS if uri.startswith(h)), None)
+    if header is None:
+        return (f"expected a data: URI starting with one of {', '.join(DATA_URI_HEADERS)} "
+                f"(the glTF library reads any other as a file path)")
+    try:
+        base64.b64decode(uri[len(header):], validate=True)
+    except binascii.Error:
+        return "expected base64 data after the data: URI's header"
+    return None
+
+
+def _relative_file(uri: str, folder: Path) -> tuple[str | None, str | None]:
+    """(name inside the bundle, None), or (None, what is wrong) for a file URI."""
+    relative = unquote(uri)
+    if not relative or "\0" in relative or "\\" in relative or _SCHEME.match(relative) \
+            or relative.startswith("/"):
+        return None, "expected a relative path inside the scene's folder"
+    if ".." in relative.split("/"):
+        return None, "points outside the scene's folder (no '..' in a scene's URIs)"
+    external = (folder / relative).resolve()
+    if not external.is_relative_to(folder):
+        return None, "points outside the scene's folder (through a symbolic link)"
+    if not external.exists():
+        return None, "does not exist"
+    if not external.is_file():
+        return None, "is not a regular file"
+    return posixpath.normpath(relative), None
 
 
 def load_scene_bundle(path: Path) -> SceneBundle:
-    """Reads the scene and its external files. Raises ValueError naming what is missing or bad;
-    whether the scene is valid glTF beyond that is the renderer's to say."""
+    """Reads the scene and its external files. Raises ValueError naming the scene file and the
+    URI that is refused; whether the scene is valid glTF beyond that is the renderer's to say."""
     path = Path(path)
     if not path.is_file():
         raise ValueError(f"scene file {path} does not exist")
     main = path.read_bytes()
+    try:
+        document = _document(main)
+    except (ValueError, UnicodeDecodeError, struct.error) as error:
+        raise ValueError(f"scene file {path} is not glTF: {error}") from error
+    folder = path.resolve().parent
     files = {path.name: main}
-    if path.suffix.lower() == ".gltf":
-        try:
-            uris = _external_uris(main)
-        except (json.JSONDecodeError, UnicodeDecodeError, AttributeError) as error:
-            raise ValueError(f"scene file {path} is not glTF JSON: {error}") from error
-        for uri in uris:
-            relative = unquote(uri)
-            external = (path.parent / relative).resolve()
-            if not external.is_relative_to(path.parent.resolve()):
-                raise ValueError(f"scene file {path}: {uri} points outside the scene's folder")
-            if not external.is_file():
-                raise ValueError(f"scene file {path}: referenced file {uri} does not exist")
-            files[relative] = external.read_bytes()
+    for where, uri in _uris(document):
+        if not isinstance(uri, str):
+            raise ValueError(f"scene file {path}: {where}: expected a string, got {quote(uri)}")
+        if uri.startswith("data:"):
+            name, problem = None, _check_data_uri(uri)
+        else:
+            name, problem = _relative_file(uri, folder)
+        if problem:
+            raise ValueError(f"scene file {path}: {where} {quote(uri)}: {problem}")
+        if name is not None:
+            files[name] = (folder / name).read_bytes()
     return SceneBundle(path.name, files)

@@ -17,6 +17,7 @@ import numpy as np
 from scipy import optimize, stats
 
 from .measurements import METRICS, Cell, Line, Measurements, common_times, time_line
+from .quoting import quote
 
 HOLDS, PART, NOT = "holds", "holds only in part", "does not hold here"
 NOT_SETTLED = "not settled"   # passed, but too weak to have seen what the config forbids
@@ -65,45 +66,47 @@ def expectation_errors(expectations, labels: list[str] | None) -> list[str]:
         where = f"expectations[{index}]"
         kind = expectation.get("type") if isinstance(expectation, dict) else None
         if kind not in TYPES:
-            errors.append(f"{where}.type: expected one of {', '.join(TYPES)}, got {kind!r}")
+            errors.append(f"{where}.type: expected one of {', '.join(TYPES)}, got {quote(kind)}")
             continue
         required = TYPES[kind]
         for key in sorted(required - set(expectation)):
-            errors.append(f"{where}.{key}: required for type {kind!r}")
+            errors.append(f"{where}.{key}: required for type {quote(kind)}")
         allowed = required | OPTIONAL | OPTIONAL_BY_TYPE.get(kind, set()) | {"type"}
         for key in sorted(set(expectation) - allowed):
-            errors.append(f"{where}.{key}: unknown key for type {kind!r}")
+            errors.append(f"{where}.{key}: unknown key for type {quote(kind)}")
         within = expectation.get("within")
         if kind == "slope" and not (isinstance(within, list) and len(within) == 2 and all(
                 isinstance(v, int | float) for v in within) and within[0] < within[1]):
-            errors.append(f"{where}.within: expected [low, high] with low < high, got {within!r}")
+            errors.append(f"{where}.within: expected [low, high] with low < high, got "
+                          f"{quote(within)}")
         if "metric" in expectation and expectation["metric"] not in LARGER_IS_BETTER | {
                 "equal_time_rmse": False}:
             errors.append(f"{where}.metric: expected one of {', '.join(LARGER_IS_BETTER)}"
                           f"{', equal_time_rmse' if kind == 'best' else ''}, got "
-                          f"{expectation['metric']!r}")
+                          f"{quote(expectation['metric'])}")
         if kind != "best" and expectation.get("metric") == "equal_time_rmse":
             errors.append(f"{where}.metric: equal_time_rmse is for type 'best' (use type "
                           f"'equal_time' to compare two algorithms)")
         if "is" in expectation and expectation["is"] not in ("lower", "higher"):
-            errors.append(f"{where}.is: expected 'lower' or 'higher', got {expectation['is']!r}")
+            errors.append(f"{where}.is: expected 'lower' or 'higher', got "
+                          f"{quote(expectation['is'])}")
         if kind == "unbiased" and not (isinstance(expectation.get("within_se"), int | float)
                                        and expectation["within_se"] > 0):
             errors.append(f"{where}.within_se: expected a number of standard errors > 0")
         if not _is_number_in(expectation.get("max_bias_percent", 1.0), 0.0, math.inf):
             errors.append(f"{where}.max_bias_percent: expected a percentage > 0, got "
-                          f"{expectation['max_bias_percent']!r}")
+                          f"{quote(expectation['max_bias_percent'])}")
         if not _is_number_in(expectation.get("power", 0.5), 0.0, 1.0):
             errors.append(f"{where}.power: expected a probability between 0 and 1, got "
-                          f"{expectation['power']!r}")
+                          f"{quote(expectation['power'])}")
         if labels is not None:
             for key, name in _named_algorithms(expectation):
                 if name not in labels:
-                    errors.append(f"{where}.{key}: no algorithm {name!r} in this study (its "
+                    errors.append(f"{where}.{key}: no algorithm {quote(name)} in this study (its "
                                   f"algorithms: {'; '.join(labels)})")
             pattern = expectation.get("algorithms")
             if isinstance(pattern, str) and not fnmatch.filter(labels, pattern):
-                errors.append(f"{where}.algorithms: {pattern!r} matches no algorithm")
+                errors.append(f"{where}.algorithms: {quote(pattern)} matches no algorithm")
     return errors
 
 

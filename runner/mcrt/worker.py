@@ -3,8 +3,14 @@ the scene (and reference) bytes into a temporary folder, run one single-threaded
 and hand back its result line, exit code, stderr and the EXR bytes. No shared file system."""
 
 import contextlib
+import ctypes
 import json
+import os
+import re
+import shutil
+import signal
 import subprocess
+import sys
 import tempfile
 import time
 from dataclasses import dataclass
@@ -12,9 +18,17 @@ from pathlib import Path
 
 import psutil
 
+from .quoting import short
 from .scene_bundle import SceneBundle
 
 STDERR_LIMIT = 16384   # bytes of stderr kept per job: the end, where the error is
+MESSAGE_LIMIT = 400    # characters of a renderer's message quoted in the runner's own lines
+# Job folders are named after the process that owns them, so that the next run can tell a
+# folder left by a SIGKILLed runner (or Dask worker) from one in use.
+JOB_FOLDER_PREFIX = "mcrt-job-"
+_JOB_FOLDER = re.compile(rf"^{JOB_FOLDER_PREFIX}(\d+)-")
+PR_SET_DEATHSIG = 1    # linux/prctl.h
+_LIBC = ctypes.CDLL(None, use_errno=True) if sys.platform.startswith("linux") else None
 
 
 def version_mismatch_message(found: str | None, planned: str) -> str:
@@ -64,8 +78,9 @@ class RenderOutcome:
             return (version_mismatch_message(self.result.get("renderer_version"),
                                              self.expected_version) + "; the image was not kept")
         if self.result and self.result.get("message"):
-            where = self.result.get("where")
-            return f"{where}: {self.result['message']}" if where else self.result["message"]
+            where, message = self.result.get("where"), short(str(self.result["message"]),
+                                                             MESSAGE_LIMIT)
+            return f"{short(str(where), MESSAGE_LIMIT)}: {message}" if where else message
         if self.exit_code < 0:
             return f"killed by signal {-self.exit_code}"
         if self.exit_code == 0:
@@ -84,8 +99,41 @@ def last_json_line(stdout: str) -> dict | None:
     return None
 
 
+def _die_with_parent(parent_pid: int):
+    """preexec_fn: the kernel SIGKILLs the renderer when the thread that started it ends, so a
+    SIGKILLed runner leaves no renderer burning a core (Linux; elsewhere a no-op)."""
+    if _LIBC is None:
+        return None
+
+    def arrange() -> None:
+        _LIBC.prctl(PR_SET_DEATHSIG, signal.SIGKILL, 0, 0, 0)
+        if os.getppid() != parent_pid:   # the runner died before prctl took effect
+            os._exit(1)
+    return arrange
+
+
+def _owner_alive(pid: int) -> bool:
+    try:
+        os.kill(pid, 0)
+    except ProcessLookupError:
+        return False
+    except PermissionError:
+        return True
+    return True
+
+
+def remove_stale_job_folders() -> None:
+    """Removes the job folders whose owning process is gone (a SIGKILLed runner's)."""
+    root = Path(tempfile.gettempdir())
+    for folder in root.glob(f"{JOB_FOLDER_PREFIX}*"):
+        owner = _JOB_FOLDER.match(folder.name)
+        if owner and not _owner_alive(int(owner.group(1))):
+            shutil.rmtree(folder, ignore_errors=True)
+
+
 def run_render_task(task: RenderTask) -> RenderOutcome:
-    with tempfile.TemporaryDirectory(prefix="mcrt-job-") as folder:
+    remove_stale_job_folders()
+    with tempfile.TemporaryDirectory(prefix=f"{JOB_FOLDER_PREFIX}{os.getpid()}-") as folder:
         folder = Path(folder)
         scene_path = task.scene.write_into(folder / "scene")
         job = dict(task.job, scene=str(scene_path), threads=1, output={"exr": "out.exr"})
@@ -93,10 +141,11 @@ def run_render_task(task: RenderTask) -> RenderOutcome:
             (folder / "reference.exr").write_bytes(task.reference_exr)
             job["reference"] = "reference.exr"
         (folder / "job.json").write_text(json.dumps(job))
-        started = time.monotonic()
+        die_with_runner = _die_with_parent(os.getpid())
         process = subprocess.Popen([task.renderer, "render", "job.json"], cwd=folder,
                                    stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
-                                   errors="replace")
+                                   errors="replace", preexec_fn=die_with_runner)
+        started = time.monotonic()   # the fork is not the job's: its cost varies with load
         try:
             stdout, stderr = process.communicate(timeout=task.timeout_s)
             exit_code = process.returncode

@@ -70,8 +70,8 @@ def test_gltf_with_missing_buffer_file(write_config, tmp_path):
     config = minimal_config()
     config["base_job"]["scene"] = str(scene)
     errors = errors_of(write_config(config))
-    assert errors == [f"base_job.scene: scene file {scene}: referenced file geometry.bin does "
-                      f"not exist"]
+    assert errors == [f"base_job.scene: scene file {scene}: buffers[0].uri 'geometry.bin': "
+                      f"does not exist"]
 
 
 def test_variant_may_not_set_a_swept_key(write_config):

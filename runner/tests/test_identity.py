@@ -16,8 +16,17 @@ RECIPE = ReferenceRecipe(spp=1024, sampler={"type": "independent"}, chunks=4, se
 
 def test_committed_identity_is_stable():
     # Computed once and committed: a change here silently invalidates every stored result.
-    assert SCENE.digest == "a14e5173b0fe5b2b79889bf2d6899775"
-    assert job_identity(JOB, SCENE.digest, "0.1.0", "ref123") == "9fed2b4f5b7caf784ae3a2cc85dc4dbf"
+    # (Changed once, on purpose, when the scene file's own name left the digest: issue 11.)
+    assert SCENE.digest == "f05969a8bdc2798580bf503f84259a63"
+    assert job_identity(JOB, SCENE.digest, "0.1.0", "ref123") == "2f2c952009d6fb9ba6747d5f27f09698"
+
+
+def test_scene_digest_is_content_not_the_scene_file_name():
+    renamed = SceneBundle("renamed.glb", {"renamed.glb": SCENE.files["s.gltf"]})
+    assert renamed.digest == SCENE.digest
+    with_buffer = SceneBundle("s.gltf", {**SCENE.files, "b.bin": b"\0"})
+    other_buffer = SceneBundle("s.gltf", {**SCENE.files, "b.bin": b"\1"})
+    assert len({SCENE.digest, with_buffer.digest, other_buffer.digest}) == 3
 
 
 def test_identity_ignores_key_order_and_scene_location():
