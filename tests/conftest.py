@@ -80,6 +80,11 @@ class Mcrt:
         with sqlite3.connect(self.db) as db:
             return db.execute(sql, parameters).fetchall()
 
+    def file(self, stored: str) -> str:
+        """An image path as the database stores it (relative to the results folder), as a
+        path to open."""
+        return str(self.db.parent / stored)
+
     def scalar(self, sql: str, parameters=()):
         return self.rows(sql, parameters)[0][0]
 

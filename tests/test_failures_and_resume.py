@@ -79,7 +79,7 @@ def test_sigkill_mid_study_loses_and_duplicates_nothing(mcrt):
     rows = mcrt.rows("SELECT j.id, r.image_path FROM jobs j JOIN results r ON r.job_id = j.id "
                      "WHERE j.kind = 'study'")
     assert len(rows) == total == len({job_id for job_id, _ in rows})
-    assert all(os.path.isfile(image) for _, image in rows)
+    assert all(os.path.isfile(mcrt.file(image)) for _, image in rows)
     assert mcrt.scalar("SELECT COUNT(*) FROM jobs WHERE status != 'done'") == 0
     leftovers = list((mcrt.db.parent).rglob("*.tmp"))
     assert len(leftovers) <= 2   # at most the images in flight at the kill, never published
@@ -89,6 +89,7 @@ def test_damaged_reference_and_lost_chunk_are_rendered_again(mcrt):
     path = mcrt.write_config(tiny_study())
     mcrt.run("run", path, "--no-plots")
     [(reference, checksum)] = mcrt.rows("SELECT path, checksum FROM reference_images")
+    reference = mcrt.file(reference)
     chunk_attempts = mcrt.rows("SELECT j.attempts FROM reference_chunks c JOIN jobs j "
                                "ON j.id = c.job_id ORDER BY c.chunk_index")
     with open(reference, "r+b") as stream:
@@ -96,7 +97,7 @@ def test_damaged_reference_and_lost_chunk_are_rendered_again(mcrt):
         stream.write(b"garbage")
     [(chunk_image,)] = mcrt.rows("SELECT r.image_path FROM reference_chunks c JOIN results r "
                                  "ON r.job_id = c.job_id WHERE c.chunk_index = 1")
-    os.remove(chunk_image)
+    os.remove(mcrt.file(chunk_image))
     rerun = mcrt.run("run", path, "--no-plots")
     assert "fails its checksum" in rerun.stderr
     assert mcrt.rows("SELECT j.attempts FROM reference_chunks c JOIN jobs j ON j.id = c.job_id "

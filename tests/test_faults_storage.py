@@ -51,7 +51,7 @@ def assert_results_kept(mcrt, before: dict[int, tuple]) -> None:
     after = finished_results(mcrt)
     assert {job_id: after.get(job_id) for job_id in before} == before
     for image, checksum in mcrt.rows("SELECT image_path, image_checksum FROM results"):
-        assert file_checksum(image) == checksum, image
+        assert file_checksum(mcrt.file(image)) == checksum, image
 
 
 def assert_database_intact(mcrt) -> None:
@@ -202,12 +202,13 @@ def test_truncated_reference_and_chunk_are_detected_and_rendered_again(mcrt):
     config = mcrt.write_config(tiny_study(axes={"spp": [1, 4]}))
     mcrt.run("run", config, "--no-plots", "--quiet")
     [(reference, checksum)] = mcrt.rows("SELECT path, checksum FROM reference_images")
+    reference = mcrt.file(reference)
     study_attempts = mcrt.rows("SELECT id, attempts FROM jobs WHERE kind = 'study' ORDER BY id")
     chunks = mcrt.rows("SELECT c.chunk_index, j.attempts, r.image_path FROM reference_chunks c "
                        "JOIN jobs j ON j.id = c.job_id JOIN results r ON r.job_id = j.id "
                        "ORDER BY c.chunk_index")
     os.truncate(reference, os.path.getsize(reference) // 2)
-    os.truncate(chunks[0][2], 10)
+    os.truncate(mcrt.file(chunks[0][2]), 10)
     rerun = mcrt.run("run", config, "--no-plots", "--quiet")
     assert reference in one_line(rerun.stderr, "fails its checksum")
     # The truncated chunk alone is rendered again; the merge is byte-identical (deterministic).

@@ -75,7 +75,8 @@ def _render_path(study, algorithm_part: str, spp: int, seed: int) -> tuple[str, 
         "SELECT s.algorithm, r.image_path, f.path FROM study_jobs s JOIN results r USING (job_id)"
         " JOIN reference_images f ON f.id = s.reference_id "
         "WHERE s.algorithm LIKE ? AND s.spp = ? AND s.seed = ?", (f"%{algorithm_part}%", spp, seed))
-    return f"{algorithm} · {spp} spp · seed {seed}", image, reference
+    return (f"{algorithm} · {spp} spp · seed {seed}", study.mcrt.file(image),
+            study.mcrt.file(reference))
 
 
 def _pick(page, side: str, label: str) -> None:

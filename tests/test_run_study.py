@@ -20,7 +20,8 @@ def test_run_records_every_job_and_a_rerun_renders_nothing(mcrt):
     assert mcrt.scalar("SELECT COUNT(*) FROM results") == STUDY_JOBS + 2   # + 2 chunks
     [(path, checksum, noise)] = mcrt.rows(
         "SELECT path, checksum, noise_variance FROM reference_images")
-    assert path.endswith(".exr") and "/results/refs/" in path and checksum and noise > 0
+    # Stored relative to the results folder, so the folder can move.
+    assert path.endswith(".exr") and path.startswith("refs/") and checksum and noise > 0
     attempts = mcrt.scalar("SELECT SUM(attempts) FROM jobs")
     mcrt.run("run", config, "--jobs", "2", "--no-plots")
     assert mcrt.scalar("SELECT SUM(attempts) FROM jobs") == attempts

@@ -7,12 +7,16 @@ import sys
 from pathlib import Path
 
 from .config import ConfigError, load_study
+from .executors import DEFAULT_WORKER_WAIT_S
 from .integrate_study import is_integration_config
 from .paths import (DEFAULT_DB, ResultsFolder, ResultsUnwritable, find_renderer, renderer_version,
                     report_files_unwritable)
 from .verdict import expectation_errors
 
 EXIT_BAD_INPUT = 2
+EXIT_INTERRUPTED = 130   # 128 + SIGINT, as a shell reports Ctrl-C
+QUERY_TIMEOUT_S = 10.0
+QUERY_MAX_ROWS = 10_000
 
 
 def _load_plan(args):
@@ -33,6 +37,11 @@ def _load_plan(args):
     errors += check_jobs_with_renderer(plan, str(renderer), args.jobs or os.cpu_count() or 1)
     if errors:
         _fail(args.config, errors)
+    from .memory_estimate import memory_warnings
+
+    for warning in memory_warnings([planned.job for planned, _, _ in plan.jobs],
+                                   args.jobs or os.cpu_count() or 1):
+        print(f"{args.config}: {warning}", file=sys.stderr)
     return plan, renderer
 
 
@@ -136,7 +145,7 @@ def command_run(args):
     store = _open_store(args)
     write_plan(store, plan)
     try:
-        executor = make_executor(args.executor, args.jobs, args.scheduler)
+        executor = make_executor(args.executor, args.jobs, args.scheduler, args.worker_wait)
     except (ValueError, OSError) as error:
         _fail("--executor", [str(error)])
     options = RunOptions(str(renderer), args.retry, args.timeout, progress=not args.quiet)
@@ -204,17 +213,28 @@ def command_plot(args):
 
 
 def command_query(args):
+    from .store import QueryStopped
+
     store = _open_store(args, read_only=True)
     try:
-        cursor = store.cursor(args.sql, args.parameters)
+        with store.limited(args.timeout):
+            cursor = store.cursor(args.sql, args.parameters)
+            fetched = cursor.fetchmany(args.max_rows + 1)
+    except QueryStopped as stop:
+        print(f"mcrt query: {stop}; no rows shown", file=sys.stderr)
+        return EXIT_INTERRUPTED if stop.interrupted else 1
     except sqlite3.Error as error:
         _fail("SQL", [str(error)])
     header = [column[0] for column in cursor.description or []]
-    rows = [["" if value is None else str(value) for value in row] for row in cursor.fetchall()]
+    rows = [["" if value is None else str(value) for value in row]
+            for row in fetched[:args.max_rows]]
     widths = [max([len(name)] + [len(row[i]) for row in rows]) for i, name in enumerate(header)]
     print("  ".join(name.ljust(width) for name, width in zip(header, widths, strict=True)))
     for row in rows:
         print("  ".join(value.ljust(width) for value, width in zip(row, widths, strict=True)))
+    if len(fetched) > args.max_rows:
+        print(f"mcrt query: output truncated to the first {args.max_rows} rows (--max-rows)",
+              file=sys.stderr)
 
 
 def _parser():
@@ -240,6 +260,8 @@ def _parser():
     run.add_argument("--timeout", type=float, help="seconds per job before it is killed")
     run.add_argument("--executor", choices=["local", "dask"], default="local")
     run.add_argument("--scheduler", help="Dask scheduler address, tcp://HOST:PORT")
+    run.add_argument("--worker-wait", type=float, default=DEFAULT_WORKER_WAIT_S,
+                     help="seconds to wait for a first Dask worker (default %(default)g)")
     run.add_argument("--no-plots", action="store_true", help="skip the plots at the end")
     run.add_argument("--no-html", action="store_true",
                      help="skip the study page (results/html/STUDY/index.html)")
@@ -270,6 +292,10 @@ def _parser():
     query = with_db(commands.add_parser("query", help="read-only SQL, parameters bound"))
     query.add_argument("sql")
     query.add_argument("parameters", nargs="*", help="values for the ? placeholders")
+    query.add_argument("--timeout", type=float, default=QUERY_TIMEOUT_S,
+                       help="seconds before the query is stopped (default %(default)g)")
+    query.add_argument("--max-rows", type=int, default=QUERY_MAX_ROWS,
+                       help="rows shown at most (default %(default)d)")
     query.set_defaults(handler=command_query)
     return parser
 
@@ -280,6 +306,8 @@ def main(argv=None) -> int:
         _fail("--jobs", [f"expected an integer >= 1, got {args.jobs}"])
     if getattr(args, "timeout", None) is not None and args.timeout <= 0:
         _fail("--timeout", [f"expected seconds > 0, got {args.timeout}"])
+    if getattr(args, "max_rows", 1) < 1:
+        _fail("--max-rows", [f"expected an integer >= 1, got {args.max_rows}"])
     try:
         return args.handler(args) or 0
     except ResultsUnwritable as error:   # a full or read-only results folder: nothing is lost

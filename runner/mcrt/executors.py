@@ -4,6 +4,9 @@ cluster. The runner's loop is written once against this interface."""
 
 import concurrent.futures
 import os
+import sys
+
+DEFAULT_WORKER_WAIT_S = 60.0   # how long `mcrt run --executor dask` waits for a first worker
 
 
 class LocalExecutor:
@@ -27,11 +30,22 @@ class DaskExecutor:
     """A dask.distributed cluster at `scheduler` (tcp://HOST:PORT). Tasks carry all their input
     bytes, so workers need the renderer but no shared files."""
 
-    def __init__(self, scheduler: str, workers: int | None):
+    def __init__(self, scheduler: str, workers: int | None, wait_s: float):
         import distributed
 
         self._distributed = distributed
         self._client = distributed.Client(scheduler, timeout="30s")
+        if not self._client.nthreads():
+            # With no worker there are no cores to fill: the runner would poll forever.
+            print(f"mcrt: waiting for a Dask worker at {scheduler} (up to {wait_s:g} s, "
+                  f"--worker-wait)", file=sys.stderr)
+            try:
+                self._client.wait_for_workers(1, timeout=wait_s)
+            except TimeoutError:
+                self._client.close()
+                raise TimeoutError(f"no Dask worker connected to {scheduler} within {wait_s:g} s;"
+                                   f" start one (dask worker {scheduler}) or raise --worker-wait"
+                                   ) from None
         cores = sum(self._client.nthreads().values())
         self.workers = workers or cores
 
@@ -46,11 +60,12 @@ class DaskExecutor:
         self._client.close()
 
 
-def make_executor(kind: str, workers: int | None, scheduler: str | None):
+def make_executor(kind: str, workers: int | None, scheduler: str | None,
+                  worker_wait_s: float = DEFAULT_WORKER_WAIT_S):
     if kind == "local":
         return LocalExecutor(workers or os.cpu_count() or 1)
     if kind == "dask":
         if not scheduler:
             raise ValueError("--executor dask needs --scheduler tcp://HOST:PORT")
-        return DaskExecutor(scheduler, workers)
+        return DaskExecutor(scheduler, workers, worker_wait_s)
     raise ValueError(f"--executor: expected local or dask, got {kind!r}")

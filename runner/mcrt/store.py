@@ -5,15 +5,36 @@ hand, and UNIQUE keys plus INSERT OR IGNORE let two runners share a database wit
 import contextlib
 import json
 import os
+import signal
 import socket
 import sqlite3
 import time
 import uuid
-from pathlib import Path
+from pathlib import Path, PurePosixPath
 
 BUSY_TIMEOUT_MS = 60_000
 
-# MIGRATIONS[i] brings the schema from version i to i + 1. Append, never edit.
+
+def _results_relative(path: str) -> str:
+    """An absolute image path of the results folder's layout (paths.ResultsFolder: renders/xx/ID,
+    refs/ID, refs/chunks/ID/N) as the part below the folder; any other path as it is."""
+    parts = PurePosixPath(path).parts
+    for count, head in ((4, ("refs", "chunks")), (3, ("renders",)), (2, ("refs",))):
+        if len(parts) > count and parts[-count:-count + len(head)] == head:
+            return str(PurePosixPath(*parts[-count:]))
+    return path
+
+
+def _relative_image_paths(db) -> None:
+    """2 -> 3: image paths relative to the results folder, so the folder can move."""
+    db.create_function("results_relative", 1, _results_relative, deterministic=True)
+    db.execute("UPDATE results SET image_path = results_relative(image_path)")
+    db.execute("UPDATE reference_images SET path = results_relative(path) "
+               "WHERE path IS NOT NULL")
+
+
+# MIGRATIONS[i] brings the schema from version i to i + 1: an SQL script, or a function of the
+# connection for what SQL cannot say. Append, never edit.
 MIGRATIONS = [
     """
     CREATE TABLE studies (
@@ -112,6 +133,7 @@ MIGRATIONS = [
       result_json TEXT NOT NULL,
       recorded_at REAL NOT NULL);
     """,
+    _relative_image_paths,
 ]
 SCHEMA_VERSION = len(MIGRATIONS)
 
@@ -157,10 +179,21 @@ def _read_only_authorizer(action, argument, _argument2, _database, _trigger) -> 
     return sqlite3.SQLITE_DENY
 
 
+class QueryStopped(Exception):
+    """A query interrupted by Ctrl-C or by its time limit (Store.limited)."""
+
+    def __init__(self, reason: str, interrupted: bool):
+        super().__init__(reason)
+        self.interrupted = interrupted
+
+
 class Store:
     def __init__(self, path, read_only: bool = False):
         self.path = Path(path)
         self.read_only = read_only
+        # Image paths are stored relative to this folder (the results folder) and read back
+        # absolute through the SQL function mcrt_located.
+        self.root = self.path.resolve().parent
         if read_only:
             if not self.path.is_file():
                 raise FileNotFoundError(f"{self.path}: no database here")
@@ -174,6 +207,9 @@ class Store:
         if not read_only:
             self._db.execute("PRAGMA journal_mode=WAL")
         self._db.row_factory = sqlite3.Row
+        root = self.root   # not self: a cycle would keep the connection (and its WAL) open
+        self._db.create_function("mcrt_located", 1, lambda stored: None if stored is None
+                                 else str(root / stored), deterministic=True)
         self._db.execute(f"PRAGMA busy_timeout={BUSY_TIMEOUT_MS}")
         self._db.execute("PRAGMA foreign_keys=ON")
         if read_only:
@@ -222,6 +258,9 @@ class Store:
                 raise RuntimeError(f"{self.path}: schema version {version} is newer than this "
                                    f"runner's {SCHEMA_VERSION}")
             for script in MIGRATIONS[version:]:
+                if callable(script):
+                    script(db)
+                    continue
                 for statement in filter(str.strip, script.split(";")):
                     db.execute(statement)
             if row is None:
@@ -243,6 +282,35 @@ class Store:
 
     def query(self, sql: str, parameters=()) -> list[sqlite3.Row]:
         return self.cursor(sql, parameters).fetchall()
+
+    @contextlib.contextmanager
+    def limited(self, timeout_s: float):
+        """Statements run inside stop at Ctrl-C or after `timeout_s` seconds, raising
+        QueryStopped: sqlite's progress handler asks every few thousand steps. Ctrl-C is caught
+        as a flag, since KeyboardInterrupt cannot reach Python while sqlite runs."""
+        deadline = time.monotonic() + timeout_s
+        interrupted = []
+        previous = signal.signal(signal.SIGINT, lambda *_: interrupted.append(True))
+        self._db.set_progress_handler(
+            lambda: 1 if interrupted or time.monotonic() > deadline else 0, 10_000)
+        try:
+            yield
+        except sqlite3.OperationalError as error:
+            if "interrupted" not in str(error):
+                raise
+            reason = "interrupted" if interrupted else f"stopped after the {timeout_s:g} s limit"
+            raise QueryStopped(reason, bool(interrupted)) from None
+        finally:
+            self._db.set_progress_handler(None, 0)
+            signal.signal(signal.SIGINT, previous)
+
+    # ---- paths -----------------------------------------------------------------------------
+
+    def _stored(self, path: str) -> str:
+        """An image path as stored: relative to the results folder when it is inside it."""
+        absolute = Path(path).resolve()
+        return absolute.relative_to(self.root).as_posix() if absolute.is_relative_to(
+            self.root) else str(absolute)
 
     # ---- writing the plan ------------------------------------------------------------------
 
@@ -320,7 +388,7 @@ class Store:
                  timings.get("render_s"), timings.get("total_s"), wall_s,
                  counts.get("camera_paths"), counts.get("camera_rays"), counts.get("bounce_rays"),
                  counts.get("shadow_rays"), result.get("mrays_per_s"), result.get("paths_per_s"),
-                 image_path, image_checksum, json.dumps(result), time.time()))
+                 self._stored(image_path), image_checksum, json.dumps(result), time.time()))
             db.execute("UPDATE jobs SET status = 'done', exit_code = 0, error = NULL, "
                        "stderr = NULL, claimed_by = NULL, lease_until = NULL, updated_at = ? "
                        "WHERE id = ?", (time.time(), job_id))
@@ -344,7 +412,8 @@ class Store:
         with self.transaction() as db:
             db.execute("UPDATE reference_images SET path = ?, checksum = ?, noise_variance = ?, "
                        "render_s = ?, merged_at = ? WHERE id = ?",
-                       (path, checksum, noise_variance, render_s, time.time(), reference_id))
+                       (self._stored(path), checksum, noise_variance, render_s, time.time(),
+                        reference_id))
 
     def forget_reference_image(self, reference_id: int) -> None:
         with self.transaction() as db:
@@ -357,11 +426,19 @@ class Store:
         return self.query("SELECT status FROM jobs WHERE id = ?", (job_id,))[0]["status"]
 
     def reference(self, reference_id: int) -> sqlite3.Row:
-        return self.query("SELECT * FROM reference_images WHERE id = ?", (reference_id,))[0]
+        return self.query("SELECT id, identity, recipe_json, image_key_json, spp, chunks, "
+                          "mcrt_located(path) AS path, checksum, noise_variance, render_s, "
+                          "merged_at FROM reference_images WHERE id = ?", (reference_id,))[0]
+
+    def result_image(self, job_id: int) -> sqlite3.Row | None:
+        rows = self.query("SELECT mcrt_located(image_path) AS image_path, image_checksum "
+                          "FROM results WHERE job_id = ?", (job_id,))
+        return rows[0] if rows else None
 
     def chunk_rows(self, reference_id: int) -> list[sqlite3.Row]:
         return self.query(
-            "SELECT c.chunk_index, c.spp, j.id AS job_id, j.status, r.image_path, "
+            "SELECT c.chunk_index, c.spp, j.id AS job_id, j.status, "
+            "mcrt_located(r.image_path) AS image_path, "
             "r.image_checksum, r.render_s FROM reference_chunks c JOIN jobs j ON j.id = c.job_id "
             "LEFT JOIN results r ON r.job_id = j.id WHERE c.reference_id = ? "
             "ORDER BY c.chunk_index", (reference_id,))
@@ -383,9 +460,11 @@ class Store:
         """One row per finished job of the study, joined with its result and reference."""
         return self.query(
             "SELECT s.algorithm, s.variant, s.spp, s.seed, j.identity, r.rmse, r.rel_mse, r.mae, "
-            "r.corrected_mse, r.render_s, r.wall_s, r.paths_per_s, r.image_path, "
+            "r.corrected_mse, r.render_s, r.wall_s, r.paths_per_s, "
+            "mcrt_located(r.image_path) AS image_path, "
             "json_extract(r.result_json, '$.metrics.mean_error') AS mean_error, j.job_json, "
-            "j.pixels, f.path AS reference_path, f.noise_variance AS reference_noise_variance "
+            "j.pixels, mcrt_located(f.path) AS reference_path, "
+            "f.noise_variance AS reference_noise_variance "
             "FROM study_jobs s JOIN studies t ON t.id = s.study_id "
             "JOIN jobs j ON j.id = s.job_id JOIN results r ON r.job_id = j.id "
             "JOIN reference_images f ON f.id = s.reference_id "

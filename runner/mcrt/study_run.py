@@ -184,11 +184,21 @@ class StudyRunner:
         work = []
         for planned, identity, reference in plan.jobs:
             if reference.identity in ready:
+                self._render_again_if_lost(plan.job_ids[identity])
                 work.append(self._work(plan, plan.job_ids[identity], planned.job,
                                        reference_bytes[reference.identity],
                                        self.folder.render_path(identity),
                                        reference_rows[reference.identity]["noise_variance"]))
         self._drive(work, f"{plan.study.name}: jobs")
+
+    def _render_again_if_lost(self, job_id: int) -> None:
+        """A finished job whose image is gone or changed is pending again."""
+        row = self.store.result_image(job_id)
+        if row is None or _file_intact(row["image_path"], row["image_checksum"]):
+            return
+        print(f"mcrt: render {row['image_path']} is missing or fails its checksum; rendering it "
+              f"again", file=sys.stderr)
+        self.store.reset_job(job_id)
 
     # ---- references ------------------------------------------------------------------------
 
