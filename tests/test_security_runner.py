@@ -17,7 +17,9 @@ import psutil
 import pytest
 from conftest import SCENES, Mcrt, tiny_study
 from mcrt.memory_estimate import FILM_BYTES_PER_PIXEL
+from mcrt.scene_bundle import SceneBundle
 from mcrt.store import Store
+from mcrt.worker import RenderTask, run_render_task
 
 ENDLESS_QUERY = "WITH RECURSIVE c(x) AS (SELECT 1 UNION ALL SELECT x + 1 FROM c) "
 
@@ -91,6 +93,21 @@ def test_a_scene_cannot_name_a_file_outside_its_folder(mcrt, tmp_path, uri, form
     scene.write_bytes(glb(document) if form == "glb" else json.dumps(document).encode())
     completed = plan(mcrt, one_job_study(scene))
     assert_refused(completed, str(scene), "buffers[0].uri", uri[:40])
+
+
+def test_a_dask_worker_writes_a_bundle_only_inside_its_job_folder(renderer, tmp_path):
+    """The runner refuses such a scene at planning; a worker refuses it again on its own."""
+    distributed = pytest.importorskip("distributed")
+    victim = tmp_path / "victim.bin"
+    escape = "../" * 32 + str(victim).lstrip("/")   # the victim, from any job folder
+    bundle = SceneBundle("s.gltf", {"s.gltf": b"{}", escape: b"x"})
+    task = RenderTask(0, {"spp": 1}, bundle, None, str(renderer), 60)
+    with distributed.LocalCluster(n_workers=1, threads_per_worker=1, processes=True,
+                                  host="127.0.0.1", dashboard_address=None) as cluster, \
+            distributed.Client(cluster) as client:
+        with pytest.raises(ValueError, match="would be written outside"):
+            client.submit(run_render_task, task, pure=False).result(timeout=60)
+    assert not victim.exists()
 
 
 @pytest.mark.parametrize("linked", ["buffers[0].uri", "images[0].uri"])
