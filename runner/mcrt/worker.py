@@ -60,6 +60,7 @@ class RenderOutcome:
     exr: bytes | None
     wall_s: float
     expected_version: str | None = None
+    timeout_s: float | None = None   # the limit it was killed at: wall_s overruns it under load
 
     @property
     def version_mismatch(self) -> bool:
@@ -73,7 +74,7 @@ class RenderOutcome:
 
     def failure_message(self) -> str:
         if self.exit_code is None:
-            return f"timed out after {self.wall_s:.1f} s"
+            return f"timed out after {self.timeout_s:.1f} s"
         if self.version_mismatch:
             return (version_mismatch_message(self.result.get("renderer_version"),
                                              self.expected_version) + "; the image was not kept")
@@ -158,7 +159,8 @@ def run_render_task(task: RenderTask) -> RenderOutcome:
         output = folder / "out.exr"
         exr = output.read_bytes() if exit_code == 0 and output.is_file() else None
         return RenderOutcome(task.job_id, exit_code, last_json_line(stdout),
-                             stderr[-STDERR_LIMIT:], exr, wall_s, task.renderer_version)
+                             stderr[-STDERR_LIMIT:], exr, wall_s, task.renderer_version,
+                             task.timeout_s)
 
 
 def _kill_tree(process: subprocess.Popen) -> None:
