@@ -75,10 +75,10 @@ int render_command(const std::vector<std::string>& args) {
     const Clock::time_point start = Clock::now();
     const PreparedJob prepared = prepare(args[0]);  // every input check, before any rendering
     const Job& job = prepared.job;
-    const std::vector<std::string> warnings = scene_warnings(prepared.scene);
-    for (const std::string& warning : warnings) std::cerr << "mcrt-render: warning: " << warning << "\n";
-
     Renderer renderer(job, prepared.scene);
+    std::vector<std::string> warnings = scene_warnings(prepared.scene);
+    warnings.insert(warnings.end(), renderer.lights().warnings().begin(), renderer.lights().warnings().end());
+    for (const std::string& warning : warnings) std::cerr << "mcrt-render: warning: " << warning << "\n";
     const unsigned threads = job.threads ? job.threads : std::max(1u, std::thread::hardware_concurrency());
     const Clock::time_point render_start = Clock::now();
     RenderCounters counters;

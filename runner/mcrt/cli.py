@@ -12,6 +12,7 @@ from pathlib import Path
 from . import __version__
 from .canonical import canonical_json, renderer_canonicalizer
 from .config import ConfigError, IntegrationStudy, expectation_errors, load_study
+from .executors import DEFAULT_WORKER_WAIT_S
 from .paths import (
     DEFAULT_DB,
     RENDERER_HELP,
@@ -24,6 +25,8 @@ from .paths import (
 
 EXIT_BAD_INPUT = 2
 EXIT_INTERRUPTED = 130   # 128 + SIGINT, as a shell reports Ctrl-C
+QUERY_TIMEOUT_S = 10.0
+QUERY_MAX_ROWS = 10_000
 
 
 def _load_plan(args):
@@ -47,6 +50,11 @@ def _load_plan(args):
     errors += check.errors
     if errors:
         _fail(args.config, errors)
+    from .memory_estimate import memory_warnings
+
+    for warning in memory_warnings([planned.job for planned, _, _ in plan.jobs],
+                                   args.jobs or os.cpu_count() or 1):
+        print(f"{args.config}: {warning}", file=sys.stderr)
     return plan, renderer
 
 
@@ -154,7 +162,7 @@ def command_run(args):
                             "and are reused), or give this config another name"])
     write_plan(store, plan)
     try:
-        executor = make_executor(args.executor, args.jobs, args.scheduler)
+        executor = make_executor(args.executor, args.jobs, args.scheduler, args.worker_wait)
     except (ValueError, OSError) as error:
         _fail("--executor", [str(error)])
     options = RunOptions(str(renderer), args.retry, args.timeout, progress=not args.quiet)
@@ -253,13 +261,20 @@ def command_plot(args):
 
 
 def command_query(args):
+    from .store import QueryStopped
+
     store = _open_store(args, read_only=True)
     try:
-        cursor = store.cursor(args.sql, args.parameters)
-        header = [column[0] for column in cursor.description or []]
-        rows = cursor.fetchall()
+        with store.limited(args.timeout):
+            cursor = store.cursor(args.sql, args.parameters)
+            header = [column[0] for column in cursor.description or []]
+            fetched = cursor.fetchmany(args.max_rows + 1)
+    except QueryStopped as stop:
+        print(f"mcrt query: {stop}; no rows shown", file=sys.stderr)
+        return EXIT_INTERRUPTED if stop.interrupted else 1
     except sqlite3.Error as error:
         _fail("SQL", [str(error)])
+    rows = fetched[:args.max_rows]
     if args.format == "json":
         for row in rows:
             print(json.dumps(dict(zip(header, row, strict=True))))
@@ -273,6 +288,11 @@ def command_query(args):
                   for i, name in enumerate(header)]
         for line in [header, *texts]:
             print("  ".join(value.ljust(width) for value, width in zip(line, widths, strict=True)))
+    if len(fetched) > args.max_rows:
+        sys.stdout.flush()
+        print(f"mcrt query: output truncated to the first {args.max_rows} rows (--max-rows)",
+              file=sys.stderr)
+    return 0
 
 
 def _version(renderer_option: str | None) -> str:
@@ -339,6 +359,8 @@ def _parser():
     run.add_argument("--timeout", type=float, help="seconds per job before it is killed")
     run.add_argument("--executor", choices=["local", "dask"], default="local")
     run.add_argument("--scheduler", help="Dask scheduler address, tcp://HOST:PORT")
+    run.add_argument("--worker-wait", type=float, default=DEFAULT_WORKER_WAIT_S,
+                     help="seconds to wait for a first Dask worker (default %(default)g)")
     run.add_argument("--no-plots", action="store_true", help="skip the plots at the end")
     run.add_argument("--no-html", action="store_true",
                      help="skip the study page (results/html/STUDY/index.html)")
@@ -377,6 +399,10 @@ def _parser():
     query.add_argument("--format", choices=["table", "csv", "json"], default="table",
                        help="aligned columns, CSV with a header, or one JSON object per row")
     query.add_argument("parameters", nargs="*", help="values for the ? placeholders")
+    query.add_argument("--timeout", type=float, default=QUERY_TIMEOUT_S,
+                       help="seconds before the query is stopped (default %(default)g)")
+    query.add_argument("--max-rows", type=int, default=QUERY_MAX_ROWS,
+                       help="rows shown at most (default %(default)d)")
     query.set_defaults(handler=command_query)
     return parser
 
@@ -387,6 +413,8 @@ def main(argv=None) -> int:
         _fail("--jobs", [f"expected an integer >= 1, got {args.jobs}"])
     if getattr(args, "timeout", None) is not None and args.timeout <= 0:
         _fail("--timeout", [f"expected seconds > 0, got {args.timeout}"])
+    if getattr(args, "max_rows", 1) < 1:
+        _fail("--max-rows", [f"expected an integer >= 1, got {args.max_rows}"])
     try:
         code = args.handler(args) or 0
         sys.stdout.flush()   # here, so a closed pipe is caught below and not at exit

@@ -15,6 +15,8 @@ import re
 from dataclasses import dataclass, field
 from pathlib import Path
 
+from .json_depth import nesting_depth_error
+from .quoting import quote
 from .scene_bundle import SceneBundle, load_scene_bundle
 
 # expectations, slope_range and reading are the verdict's (runner/mcrt/verdict.py, docs/studies.md).
@@ -73,46 +75,48 @@ def expectation_errors(expectations, labels: list[str] | None) -> list[str]:
         kind = expectation.get("type") if isinstance(expectation, dict) else None
         if kind not in EXPECTATION_TYPES:
             errors.append(f"{where}.type: expected one of {', '.join(EXPECTATION_TYPES)}, "
-                          f"got {kind!r}")
+                          f"got {quote(kind)}")
             continue
         required = EXPECTATION_TYPES[kind]
         for key in sorted(required - set(expectation)):
-            errors.append(f"{where}.{key}: required for type {kind!r}")
+            errors.append(f"{where}.{key}: required for type {quote(kind)}")
         allowed = (required | EXPECTATION_OPTIONAL
                    | EXPECTATION_OPTIONAL_BY_TYPE.get(kind, set()) | {"type"})
         for key in sorted(set(expectation) - allowed):
-            errors.append(f"{where}.{key}: unknown key for type {kind!r}")
+            errors.append(f"{where}.{key}: unknown key for type {quote(kind)}")
         within = expectation.get("within")
         if kind == "slope" and not (isinstance(within, list) and len(within) == 2 and all(
                 isinstance(v, int | float) for v in within) and within[0] < within[1]):
-            errors.append(f"{where}.within: expected [low, high] with low < high, got {within!r}")
+            errors.append(f"{where}.within: expected [low, high] with low < high, got "
+                          f"{quote(within)}")
         if "metric" in expectation and expectation["metric"] not in [
                 *EXPECTATION_METRICS, "equal_time_rmse"]:
             errors.append(f"{where}.metric: expected one of {', '.join(EXPECTATION_METRICS)}"
                           f"{', equal_time_rmse' if kind == 'best' else ''}, got "
-                          f"{expectation['metric']!r}")
+                          f"{quote(expectation['metric'])}")
         if kind != "best" and expectation.get("metric") == "equal_time_rmse":
             errors.append(f"{where}.metric: equal_time_rmse is for type 'best' (use type "
                           f"'equal_time' to compare two algorithms)")
         if "is" in expectation and expectation["is"] not in ("lower", "higher"):
-            errors.append(f"{where}.is: expected 'lower' or 'higher', got {expectation['is']!r}")
+            errors.append(f"{where}.is: expected 'lower' or 'higher', got "
+                          f"{quote(expectation['is'])}")
         if kind == "unbiased" and not (isinstance(expectation.get("within_se"), int | float)
                                        and expectation["within_se"] > 0):
             errors.append(f"{where}.within_se: expected a number of standard errors > 0")
         if not _is_number_in(expectation.get("max_bias_percent", 1.0), 0.0, math.inf):
             errors.append(f"{where}.max_bias_percent: expected a percentage > 0, got "
-                          f"{expectation['max_bias_percent']!r}")
+                          f"{quote(expectation['max_bias_percent'])}")
         if not _is_number_in(expectation.get("power", 0.5), 0.0, 1.0):
             errors.append(f"{where}.power: expected a probability between 0 and 1, got "
-                          f"{expectation['power']!r}")
+                          f"{quote(expectation['power'])}")
         if labels is not None:
             for key, name in _named_algorithms(expectation):
                 if name not in labels:
-                    errors.append(f"{where}.{key}: no algorithm {name!r} in this study (its "
+                    errors.append(f"{where}.{key}: no algorithm {quote(name)} in this study (its "
                                   f"algorithms: {'; '.join(labels)})")
             pattern = expectation.get("algorithms")
             if isinstance(pattern, str) and not fnmatch.filter(labels, pattern):
-                errors.append(f"{where}.algorithms: {pattern!r} matches no algorithm")
+                errors.append(f"{where}.algorithms: {quote(pattern)} matches no algorithm")
     return errors
 
 
@@ -126,7 +130,7 @@ def slope_range_errors(slope_range) -> list[str]:
             isinstance(v, int) and not isinstance(v, bool) for v in slope_range)
             and 0 < slope_range[0] < slope_range[1]):
         return []
-    return [f"slope_range: expected [lowest N, highest N], integers, got {slope_range!r}"]
+    return [f"slope_range: expected [lowest N, highest N], integers, got {quote(slope_range)}"]
 
 
 
@@ -170,7 +174,7 @@ def _is_int(value) -> bool:
 
 
 def _describe(value) -> str:
-    return json.dumps(value) if not isinstance(value, str) else repr(value)
+    return quote(value)
 
 
 def _check_spp(where: str, value, errors: list[str]) -> None:
@@ -249,7 +253,7 @@ def _check_variants(variants, axes: dict, errors: list[str]) -> list[dict]:
             errors.append(f"{where}.name: expected a name matching {NAME_PATTERN.pattern}, got "
                           f"{_describe(name)}")
         elif name in names:
-            errors.append(f"{where}.name: {name!r} is used twice")
+            errors.append(f"{where}.name: {quote(name)} is used twice")
         names.add(name)
         fragment = {k: v for k, v in variant.items() if k != "name"}
         _check_job_fragment(where, fragment, errors)
@@ -317,7 +321,7 @@ def _check_algorithm(algorithm, axes: dict, variants: list, errors: list[str]) -
         return varying
     for index, key in enumerate(algorithm):
         if key not in varying:
-            errors.append(f"algorithm[{index}]: {key!r} is not a varying key (one of "
+            errors.append(f"algorithm[{index}]: {quote(key)} is not a varying key (one of "
                           f"{', '.join(varying) or 'none'}; spp and seed never are)")
     return algorithm
 
@@ -416,7 +420,7 @@ def _list_of(raw: dict, key: str, check, errors: list[str]) -> list:
     for index, value in enumerate(values):
         problem = check(value)
         if problem:
-            errors.append(f"{key}[{index}]: {problem}, got {json.dumps(value)}")
+            errors.append(f"{key}[{index}]: {problem}, got {quote(value)}")
     return values
 
 
@@ -424,7 +428,9 @@ def _integration_sampler_problem(value) -> str | None:
     if not (isinstance(value, dict) and isinstance(value.get("type"), str)):
         return "expected a sampler object with a `type` (docs/samplers.md)"
     unknown = sorted(set(value) - INTEGRATION_SAMPLER_KEYS)
-    return f"unknown key {unknown[0]!r} (integrate takes type and randomize)" if unknown else None
+    if not unknown:
+        return None
+    return f"unknown key {quote(unknown[0])} (integrate takes type and randomize)"
 
 
 def parse_integration_study(raw: dict, config_path: Path) -> IntegrationStudy:
@@ -441,7 +447,8 @@ def parse_integration_study(raw: dict, config_path: Path) -> IntegrationStudy:
                      else "expected an integer >= 0", errors)
     trials = raw.get("trials", 8)
     if not (_is_int(trials) and trials >= 2):
-        errors.append(f"trials: expected an integer >= 2 (the MSE needs a spread), got {trials!r}")
+        errors.append(f"trials: expected an integer >= 2 (the MSE needs a spread), got "
+                      f"{quote(trials)}")
     if errors:
         raise ConfigError(errors)
     slope_range = raw.get("slope_range")
@@ -455,7 +462,7 @@ def parse_any_study(raw, config_path: Path) -> "Study | IntegrationStudy":
     if raw.get("kind", "render") == INTEGRATE_KIND:
         return parse_integration_study(raw, config_path)
     if "kind" in raw:
-        raise ConfigError([f"kind: expected {INTEGRATE_KIND!r} or no kind (a render study), "
+        raise ConfigError([f"kind: expected {quote(INTEGRATE_KIND)} or no kind (a render study), "
                            f"got {_describe(raw['kind'])}"])
     return parse_study(raw, config_path)
 
@@ -463,9 +470,14 @@ def parse_any_study(raw, config_path: Path) -> "Study | IntegrationStudy":
 def load_study(config_path) -> "Study | IntegrationStudy":
     config_path = Path(config_path).resolve()
     try:
-        raw = json.loads(config_path.read_text())
+        text = config_path.read_text()
     except FileNotFoundError:
         raise ConfigError([f"{config_path}: config file does not exist"]) from None
+    depth_problem = nesting_depth_error(text)
+    if depth_problem:
+        raise ConfigError([f"{config_path}: {depth_problem}"])
+    try:
+        raw = json.loads(text)
     except json.JSONDecodeError as error:
         raise ConfigError([f"{config_path}: not JSON (line {error.lineno}, column "
                            f"{error.colno}: {error.msg})"]) from None

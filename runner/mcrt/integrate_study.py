@@ -61,7 +61,7 @@ def run_integration_task(task: IntegrationTask) -> RenderOutcome:
         integration_command(task.job, task.renderer), None, task.timeout_s)
     return RenderOutcome(task.job_id, exit_code, last_json_line(stdout),
                          stderr[-STDERR_LIMIT:], None, wall_s,
-                         task.renderer_version, needs_image=False)
+                         task.renderer_version, task.timeout_s, needs_image=False)
 
 
 def integration_measurements(store: Store, study: IntegrationStudy) -> Measurements:
