@@ -17,9 +17,10 @@ def test_a_second_record_of_a_render_keeps_the_first(tmp_path):
     store.record_success(job_id, first, 1.5, "first.exr", "c1", 0.06)
     store.record_success(job_id, {"status": "ok", "metrics": {"rmse": 0.75}}, 9.0, "second.exr",
                          "c2", 0.5)
-    rows = store.query("SELECT rmse, render_s, wall_s, image_path, image_checksum, "
-                       "corrected_mse FROM results WHERE job_id = ?", (job_id,))
-    assert [tuple(row) for row in rows] == [(0.25, 1.0, 1.5, "first.exr", "c1", 0.06)]
+    rows = store.query("SELECT rmse, render_s, wall_s, image_checksum, corrected_mse, "
+                       "image_path FROM results WHERE job_id = ?", (job_id,))
+    assert [tuple(row)[:5] for row in rows] == [(0.25, 1.0, 1.5, "c1", 0.06)]
+    assert rows[0]["image_path"].endswith("first.exr")
     assert store.job_status(job_id) == "done"
 
 
