@@ -29,11 +29,13 @@ def test_a_light_below_float_precision_warns_in_the_result_line_and_in_mcrt_plan
     warnings = json.loads(completed.stdout.splitlines()[-1])["warnings"]
     assert any("emissive, their light lost" in warning for warning in warnings), warnings
 
-    plan = mcrt.run("plan", mcrt.write_config(tiny_study(scene=str(scene))))
+    # Its only light lost, the scene has no emitter: allowed here, refused otherwise.
+    plan = mcrt.run("plan", mcrt.write_config(tiny_study(scene=str(scene), allow_unlit=True)))
     assert "warning: base_job.scene: 2 of them emissive, their light lost" in plan.stderr, plan.stderr
 
 
 def test_a_small_light_float_can_hold_renders_without_a_warning(mcrt, tmp_path, renderer):
     scene = tiny_light_scene(tmp_path, 1e-3)
-    plan = mcrt.run("plan", mcrt.write_config(tiny_study(scene=str(scene))))
+    # Its only light lost, the scene has no emitter: allowed here, refused otherwise.
+    plan = mcrt.run("plan", mcrt.write_config(tiny_study(scene=str(scene), allow_unlit=True)))
     assert "warning" not in plan.stderr, plan.stderr
