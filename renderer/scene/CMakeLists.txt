@@ -1,6 +1,6 @@
 # Scene loading: glTF 2.0 files -> SceneData (scene_data.h), through Debian's shared tinygltf
 # (its implementation is compiled into the library: never define TINYGLTF_IMPLEMENTATION here).
-add_library(mcrt_scene gltf_loader.cpp gltf_accessors.cpp gltf_materials.cpp)
+add_library(mcrt_scene gltf_loader.cpp gltf_accessors.cpp gltf_materials.cpp scene_folder.cpp)
 target_link_libraries(mcrt_scene PUBLIC mcrt_util glm::glm PRIVATE TinyGLTF::TinyGLTF)
 
 mcrt_add_test(gltf_loader_test gltf_loader_test.cpp)

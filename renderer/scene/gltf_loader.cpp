@@ -22,8 +22,10 @@
 
 #include "scene/gltf_accessors.h"
 #include "scene/gltf_materials.h"
+#include "scene/scene_folder.h"
 #include "scene/warning_tally.h"
 #include "util/input_error.h"
+#include "util/printable.h"
 
 namespace mcrt {
 namespace {
@@ -44,38 +46,57 @@ bool skip_image_decoding(tinygltf::Image*, const int, std::string*, std::string*
   return true;
 }
 
-tinygltf::Model parse_gltf(std::string_view bytes, const std::filesystem::path& base_dir,
-                           WarningTally& warnings) {
+// tinygltf's error text, one short printable line: it quotes URIs and values whole.
+std::string short_parser_error(const std::string& error) {
+  std::istringstream lines(error);
+  std::string joined;
+  for (std::string line; std::getline(lines, line);) {
+    if (line.empty()) continue;
+    if (!joined.empty()) joined += "; ";
+    joined += printable_prefix(line, 2 * kQuotedPrefixBytes);
+  }
+  return joined.empty() ? "unreadable" : joined;
+}
+
+tinygltf::Model parse_gltf(std::string_view bytes, SceneFolder& folder, WarningTally& warnings) {
   if (bytes.size() > UINT_MAX) throw InputError("size", "at most 4 GiB");
   const auto size = static_cast<unsigned int>(bytes.size());
+  // Binary glTF starts with the magic "glTF" (glTF 2.0 spec, 4.4.2); anything else is JSON.
+  const bool binary = bytes.substr(0, 4) == "glTF";
   tinygltf::TinyGLTF parser;
   size_t skipped_images = 0;
   parser.SetImageLoader(&skip_image_decoding, &skipped_images);
+  parser.SetFsCallbacks(folder.callbacks());
   tinygltf::Model model;
   std::string error, warning;
   bool parsed = false;
   try {
-    // Binary glTF starts with the magic "glTF" (glTF 2.0 spec, 4.4.2); anything else is JSON.
-    if (bytes.substr(0, 4) == "glTF") {
+    if (binary) {
       parsed = parser.LoadBinaryFromMemory(&model, &error, &warning,
                                            reinterpret_cast<const unsigned char*>(bytes.data()),
-                                           size, base_dir.string());
+                                           size, folder.base_dir());
     } else {
       parsed = parser.LoadASCIIFromString(&model, &error, &warning, bytes.data(), size,
-                                          base_dir.string());
+                                          folder.base_dir());
     }
   } catch (const std::bad_alloc&) {
     throw;
   } catch (const std::exception& parse_failure) {  // tinygltf's JSON library may throw
     error = parse_failure.what();
   }
-  if (!parsed) {
-    while (!error.empty() && error.back() == '\n') error.pop_back();
-    throw InputError("not a valid glTF 2.0 file", error.empty() ? "unreadable" : error);
+  // A refused URI first: tinygltf only saw "not found" (or, for an image, a warning).
+  if (folder.refusal()) throw *folder.refusal();
+  if (!parsed) throw InputError("not a valid glTF 2.0 file", short_parser_error(error));
+  for (size_t i = 0; i < model.buffers.size(); ++i) {
+    const std::string& uri = model.buffers[i].uri;
+    if (uri.substr(0, 5) == "data:" && !is_buffer_data_uri(uri)) {
+      throw InputError("buffers[" + std::to_string(i) + "].uri " + quoted_prefix(uri),
+                       "expected data:application/octet-stream;base64,… or data:application/gltf-buffer;base64,…");
+    }
   }
   std::istringstream lines(warning);
   for (std::string line; std::getline(lines, line);) {
-    if (!line.empty()) warnings.add("tinygltf warning: " + line);
+    if (!line.empty()) warnings.add("tinygltf warning: " + printable_prefix(line, 2 * kQuotedPrefixBytes));
   }
   warnings.add("images not decoded", skipped_images);
   return model;
@@ -393,8 +414,11 @@ SceneData load_from_bytes(std::string_view bytes, const std::filesystem::path& b
                           const std::string& source_name) {
   try {
     WarningTally warnings;
-    const tinygltf::Model model = parse_gltf(bytes, base_dir, warnings);
-    return SceneBuilder(model, warnings).build();
+    SceneFolder folder(base_dir);
+    const tinygltf::Model model = parse_gltf(bytes, folder, warnings);
+    SceneData scene = SceneBuilder(model, warnings).build();
+    scene.files_read = folder.files_read();
+    return scene;
   } catch (const InputError& error) {
     throw InputError(source_name, error.what());
   }

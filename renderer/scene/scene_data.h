@@ -2,6 +2,7 @@
 // A loaded scene as the renderer models it: world-space triangles, the few materials the
 // shipped scenes use, and the cameras. Units are the file's (the Cornell box is in mm).
 #include <cstdint>
+#include <filesystem>
 #include <string>
 #include <vector>
 
@@ -45,6 +46,8 @@ struct SceneData {
   // Everything in the file that the renderer does not model or had to repair, each kind
   // listed once with its count (e.g. "3 textures ignored", "12 degenerate triangles dropped").
   std::vector<std::string> warnings;
+  // Every external file the scene read (buffers, images), canonical; the scene file not included.
+  std::vector<std::filesystem::path> files_read;
 };
 
 }  // namespace mcrt

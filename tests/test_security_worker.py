@@ -1,0 +1,183 @@
+"""Hostile scenes and jobs against the real `mcrt-render` alone (issue 11, the worker's side):
+scene URIs that try to read files outside the scene's folder, outputs that would destroy an
+input or a non-file, JSON nested deep enough to overflow a recursive parser, coordinates Embree
+cannot trace, huge inputs quoted into messages, and jobs that need more memory than there is.
+Each attack is refused before rendering: exit 2, one short line naming the key or the file,
+nothing written, nothing read from outside the folder; each has a control that is accepted."""
+
+import base64
+import json
+import os
+import resource
+import struct
+import subprocess
+from pathlib import Path
+
+import pytest
+
+QUAD = [(-1, -1, -2), (1, -1, -2), (1, 1, -2), (-1, -1, -2), (1, 1, -2), (-1, 1, -2)]
+QUAD_BYTES = b"".join(struct.pack("<3f", *p) for p in QUAD)  # 72 bytes, facing the camera
+
+
+def scene_json(buffer_uri: str, byte_length=len(QUAD_BYTES), **extra) -> dict:
+    """An emissive quad in front of a camera, its positions in one buffer at `buffer_uri`."""
+    scene = {
+        "asset": {"version": "2.0"},
+        "scenes": [{"nodes": [0, 1]}],
+        "nodes": [{"mesh": 0}, {"camera": 0}],
+        "cameras": [{"type": "perspective", "perspective": {"yfov": 1.0, "znear": 0.01}}],
+        "meshes": [{"primitives": [{"attributes": {"POSITION": 0}, "material": 0}]}],
+        "materials": [{"emissiveFactor": [1, 1, 1]}],
+        "accessors": [{"bufferView": 0, "componentType": 5126, "count": len(QUAD),
+                       "type": "VEC3", "min": [-1, -1, -2], "max": [1, 1, -2]}],
+        "bufferViews": [{"buffer": 0, "byteLength": len(QUAD_BYTES)}],
+        "buffers": [{"uri": buffer_uri, "byteLength": byte_length}],
+    }
+    scene.update(extra)
+    return scene
+
+
+def glb(document: dict, binary_chunk: bytes = b"") -> bytes:
+    """A binary glTF (glTF 2.0 spec 4.4): header, JSON chunk, optional BIN chunk."""
+    text = json.dumps(document).encode()
+    text += b" " * (-len(text) % 4)
+    chunks = struct.pack("<I4s", len(text), b"JSON") + text
+    if binary_chunk:
+        chunks += struct.pack("<I4s", len(binary_chunk), b"BIN\0") + binary_chunk
+    return struct.pack("<4sII", b"glTF", 2, 12 + len(chunks)) + chunks
+
+
+@pytest.fixture
+def folder(tmp_path) -> Path:
+    """tmp_path/scene/ holds the scene; tmp_path/secret.bin lies outside it."""
+    (tmp_path / "scene").mkdir()
+    (tmp_path / "scene" / "mesh.bin").write_bytes(QUAD_BYTES)
+    # The secret has exactly the size a buffer asks for, so that read it would render.
+    (tmp_path / "secret.bin").write_bytes(QUAD_BYTES)
+    return tmp_path / "scene"
+
+
+def render(renderer, tmp_path, job: dict, preexec_fn=None, cwd=None) -> subprocess.CompletedProcess:
+    path = tmp_path / "job.json"
+    path.write_text(json.dumps(job))
+    return subprocess.run([str(renderer), "render", str(path)], capture_output=True, text=True,
+                          timeout=120, preexec_fn=preexec_fn, cwd=cwd, check=False)
+
+
+def job_for(scene: Path, tmp_path: Path, **overrides) -> dict:
+    job = {"scene": str(scene), "resolution": [4, 4], "spp": 1,
+           "output": {"exr": str(tmp_path / "out.exr")}}
+    job.update(overrides)
+    return job
+
+
+def assert_refused(completed, *parts: str):
+    """Exit 2 with one short line on stderr naming every one of `parts`."""
+    assert completed.returncode == 2, (completed.returncode, completed.stderr[-2000:])
+    assert len(completed.stderr) < 1500, len(completed.stderr)
+    for part in parts:
+        assert part in completed.stderr, (part, completed.stderr)
+    assert json.loads(completed.stdout)["status"] == "input_error"
+
+
+def write_scene(folder: Path, name: str, document: dict | bytes) -> Path:
+    path = folder / name
+    if isinstance(document, bytes):
+        path.write_bytes(document)
+    else:
+        path.write_text(json.dumps(document))
+    return path
+
+
+# ------------------------------------------------------------------------------------------
+# Items 1 and 2: a scene reads only files inside its folder
+
+def _escaping_scenes(folder: Path) -> dict[str, tuple[Path, str]]:
+    """Scenes whose buffer or image points outside `folder`, and the URI each error quotes."""
+    secret = folder.parent / "secret.bin"
+    (folder / "link.bin").symlink_to(secret)
+    (folder / "sub").mkdir()
+    (folder / "sub" / "up").symlink_to(folder.parent)
+    (folder / "data:").mkdir()  # so that data:/../ walks out (the kernel needs it to exist)
+    image = {"images": [{"uri": "../secret.bin"}], "textures": [{"source": 0}]}
+    return {
+        "dot-dot": (write_scene(folder, "a.gltf", scene_json("../secret.bin")), "../secret.bin"),
+        "absolute": (write_scene(folder, "b.gltf", scene_json(str(secret))), str(secret)[:40]),
+        "data-path": (write_scene(folder, "c.gltf", scene_json("data:/../../secret.bin")),
+                      "data:/../../secret.bin"),
+        "percent-encoded": (write_scene(folder, "d.gltf", scene_json("%2e%2e/secret.bin")),
+                            "../secret.bin"),
+        "symlink-file": (write_scene(folder, "e.gltf", scene_json("link.bin")), "link.bin"),
+        "symlink-folder": (write_scene(folder, "f.gltf", scene_json("sub/up/secret.bin")),
+                           "sub/up/secret.bin"),
+        "glb-external": (write_scene(folder, "g.glb", glb(scene_json("../secret.bin"))),
+                         "../secret.bin"),
+        "json-named-glb": (write_scene(folder, "h.glb", scene_json("../secret.bin")),
+                           "../secret.bin"),
+        "image": (write_scene(folder, "i.gltf", scene_json("mesh.bin", **image)),
+                  "../secret.bin"),
+        "file-scheme": (write_scene(folder, "j.gltf", scene_json(f"file://{secret}")), "file:"),
+    }
+
+
+def test_scene_uris_outside_the_folder_are_refused_and_nothing_is_read(renderer, folder,
+                                                                      tmp_path):
+    for attack, (scene, quoted) in _escaping_scenes(folder).items():
+        # From /, as a daemon runs: tinygltf also looked a URI up in the working directory.
+        completed = render(renderer, tmp_path, job_for(scene, tmp_path), cwd="/")
+        assert_refused(completed, scene.name, f'uri "{quoted}')
+        assert not (tmp_path / "out.exr").exists(), attack
+
+
+def test_scene_uris_inside_the_folder_and_data_uris_are_read(renderer, folder, tmp_path):
+    """The controls: the same scenes pointing inside the folder render."""
+    (folder / "sub").mkdir()
+    (folder / "inner-link.bin").symlink_to(folder / "mesh.bin")
+    (folder / "texture.png").write_bytes(b"not decoded")
+    embedded = "data:application/octet-stream;base64," + base64.b64encode(QUAD_BYTES).decode()
+    image = {"images": [{"uri": "texture.png"}], "textures": [{"source": 0}]}
+    accepted = [write_scene(folder, "a.gltf", scene_json("mesh.bin")),
+                write_scene(folder, "b.gltf", scene_json("sub/../mesh.bin")),
+                write_scene(folder, "c.gltf", scene_json("inner-link.bin")),
+                write_scene(folder, "d.gltf", scene_json(embedded)),
+                write_scene(folder, "e.glb", glb(scene_json("mesh.bin"))),
+                write_scene(folder, "f.gltf", scene_json("mesh.bin", **image)),
+                write_scene(folder / "sub", "g.gltf", scene_json("../mesh.bin"))]
+    for scene in accepted[:-1]:
+        completed = render(renderer, tmp_path, job_for(scene, tmp_path))
+        assert completed.returncode == 0, (scene.name, completed.stderr)
+    # The folder is the scene file's own: from sub/, ../mesh.bin is outside.
+    assert_refused(render(renderer, tmp_path, job_for(accepted[-1], tmp_path)), "outside")
+
+
+def test_refusals_leak_nothing_about_files_outside(renderer, folder, tmp_path):
+    """No size, content or existence of an outside file in any message (was: "File size
+    mismatch : /etc/shadow, requestedBytes 1221, but got 631")."""
+    (tmp_path / "secret.bin").write_bytes(b"S3CR3T" * 105 + b"x")  # 631 bytes
+    for uri in ["../secret.bin", "../no-such-file.bin", "data:/../../secret.bin"]:
+        scene = write_scene(folder, "s.gltf", scene_json(uri, byte_length=1221))
+        completed = render(renderer, tmp_path, job_for(scene, tmp_path))
+        assert_refused(completed, "outside" if "data" not in uri else "data:")
+        printed = (completed.stderr + completed.stdout).replace(str(tmp_path), "TMP")
+        for leak in ["631", "1221", "S3CR3T", "size", "not found"]:
+            assert leak not in printed, (uri, leak, completed.stderr)
+
+
+def test_a_buffer_shorter_than_its_byte_length_or_accessor_is_refused(renderer, folder,
+                                                                      tmp_path):
+    """No accessor reads past the bytes its buffer really has (the byte oracle)."""
+    (folder / "short.bin").write_bytes(QUAD_BYTES[:40])
+    short = write_scene(folder, "a.gltf", scene_json("short.bin"))
+    assert_refused(render(renderer, tmp_path, job_for(short, tmp_path)), "a.gltf")
+    long_accessor = scene_json("mesh.bin")
+    long_accessor["accessors"][0]["count"] = len(QUAD) + 1
+    scene = write_scene(folder, "b.gltf", long_accessor)
+    assert_refused(render(renderer, tmp_path, job_for(scene, tmp_path)), "b.gltf", "accessors[0]")
+    assert not (tmp_path / "out.exr").exists()
+
+
+def test_unsupported_data_uris_are_refused(renderer, folder, tmp_path):
+    quad = base64.b64encode(QUAD_BYTES).decode()
+    for uri in [f"data:text/plain;base64,{quad}", f"data:application/octet-stream,{quad}"]:
+        scene = write_scene(folder, "t.gltf", scene_json(uri))
+        assert_refused(render(renderer, tmp_path, job_for(scene, tmp_path)), "t.gltf", "data:")
