@@ -181,3 +181,27 @@ def test_unsupported_data_uris_are_refused(renderer, folder, tmp_path):
     for uri in [f"data:text/plain;base64,{quad}", f"data:application/octet-stream,{quad}"]:
         scene = write_scene(folder, "t.gltf", scene_json(uri))
         assert_refused(render(renderer, tmp_path, job_for(scene, tmp_path)), "t.gltf", "data:")
+
+
+# ------------------------------------------------------------------------------------------
+# Item 7: nesting depth is limited before parsing
+
+def test_deeply_nested_job_and_gltf_are_refused_not_crashed(renderer, folder, tmp_path):
+    scene = write_scene(folder, "a.gltf", scene_json("mesh.bin"))
+    job_path = tmp_path / "deep-job.json"
+    depth = 1_000_000  # 300,000 already overflowed the 8 MB stack (SIGSEGV)
+    job_path.write_text('{"scene": ' + json.dumps(str(scene)) + ', "sampler": ' + "[" * depth
+                        + "]" * depth + "}")
+    completed = subprocess.run([str(renderer), "render", str(job_path)], capture_output=True,
+                               text=True, timeout=60, check=False)
+    assert_refused(completed, str(job_path), "1000001 levels", "at most 64")
+
+    deep = scene_json("mesh.bin")
+    text = json.dumps(deep)[:-1] + ', "extras": ' + '{"a":' * 50_000 + "1" + "}" * 50_000 + "}"
+    (folder / "deep.gltf").write_text(text)
+    completed = render(renderer, tmp_path, job_for(folder / "deep.gltf", tmp_path))
+    assert_refused(completed, "deep.gltf", "50001 levels", "at most 128")
+    # Brackets inside strings do not count: a control at the limit's edge still renders.
+    shallow = scene_json("mesh.bin", extras={"note": "[" * 1000, "nested": [[[[[[1]]]]]]})
+    scene = write_scene(folder, "shallow.gltf", shallow)
+    assert render(renderer, tmp_path, job_for(scene, tmp_path)).returncode == 0

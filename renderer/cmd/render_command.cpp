@@ -13,6 +13,7 @@
 #include "render/job.h"
 #include "render/renderer.h"
 #include "scene/gltf_loader.h"
+#include "util/json_depth.h"
 
 namespace mcrt {
 namespace {
@@ -30,10 +31,12 @@ nlohmann::json read_job_json(const std::string& source) {
     if (!file) throw InputError(source, "cannot read the job file");
     text.assign(std::istreambuf_iterator<char>(file), std::istreambuf_iterator<char>());
   }
+  const std::string where = source == "-" ? "stdin" : source;
+  require_nesting_at_most(text, kMaxJobNesting, where);
   try {
     return nlohmann::json::parse(text);
   } catch (const nlohmann::json::parse_error& error) {
-    throw InputError(source == "-" ? "stdin" : source, std::string("invalid JSON: ") + error.what());
+    throw InputError(where, std::string("invalid JSON: ") + error.what());
   }
 }
 

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <climits>
+#include <cstring>
 #include <cmath>
 #include <fstream>
 #include <iterator>
@@ -25,6 +26,7 @@
 #include "scene/scene_folder.h"
 #include "scene/warning_tally.h"
 #include "util/input_error.h"
+#include "util/json_depth.h"
 #include "util/printable.h"
 
 namespace mcrt {
@@ -46,6 +48,16 @@ bool skip_image_decoding(tinygltf::Image*, const int, std::string*, std::string*
   return true;
 }
 
+// The JSON of a glTF file: the whole of a .gltf, the first chunk of a .glb (glTF 2.0 spec,
+// 4.4.3: a 12-byte header, then chunk length, chunk type, chunk data). A .glb whose first
+// chunk length does not fit is scanned whole: tinygltf refuses it anyway.
+std::string_view json_text(std::string_view bytes, bool binary) {
+  if (!binary || bytes.size() < 20) return bytes;
+  uint32_t length = 0;
+  std::memcpy(&length, bytes.data() + 12, sizeof length);
+  return length <= bytes.size() - 20 ? bytes.substr(20, length) : bytes.substr(12);
+}
+
 // tinygltf's error text, one short printable line: it quotes URIs and values whole.
 std::string short_parser_error(const std::string& error) {
   std::istringstream lines(error);
@@ -63,6 +75,7 @@ tinygltf::Model parse_gltf(std::string_view bytes, SceneFolder& folder, WarningT
   const auto size = static_cast<unsigned int>(bytes.size());
   // Binary glTF starts with the magic "glTF" (glTF 2.0 spec, 4.4.2); anything else is JSON.
   const bool binary = bytes.substr(0, 4) == "glTF";
+  require_nesting_at_most(json_text(bytes, binary), kMaxGltfNesting, "JSON");
   tinygltf::TinyGLTF parser;
   size_t skipped_images = 0;
   parser.SetImageLoader(&skip_image_decoding, &skipped_images);
