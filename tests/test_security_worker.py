@@ -205,3 +205,47 @@ def test_deeply_nested_job_and_gltf_are_refused_not_crashed(renderer, folder, tm
     shallow = scene_json("mesh.bin", extras={"note": "[" * 1000, "nested": [[[[[[1]]]]]]})
     scene = write_scene(folder, "shallow.gltf", shallow)
     assert render(renderer, tmp_path, job_for(scene, tmp_path)).returncode == 0
+
+
+# ------------------------------------------------------------------------------------------
+# Item 4: outputs never replace an input or a non-file
+
+def test_outputs_that_would_destroy_an_input_are_refused_before_rendering(renderer, folder,
+                                                                          tmp_path):
+    scene = write_scene(folder, "a.gltf", scene_json("mesh.bin"))
+    reference = tmp_path / "reference.exr"
+    assert render(renderer, tmp_path, job_for(scene, tmp_path, output={"exr": str(reference)})
+                  ).returncode == 0
+    (tmp_path / "via-link.exr").symlink_to(reference)
+    inputs = {path: path.read_bytes() for path in [scene, reference, folder / "mesh.bin"]}
+    attacks = [
+        ({"exr": str(reference)}, "output.exr", "reference"),
+        ({"exr": str(tmp_path / "via-link.exr")}, "output.exr", "reference"),
+        ({"exr": str(scene)}, "output.exr", "scene"),
+        ({"png": str(folder / "sub" / ".." / "mesh.bin")}, "output.png", "the scene reads"),
+        ({"exr": str(tmp_path / "x.img"), "png": str(tmp_path / "x.img")}, "output.png",
+         "output.exr"),
+    ]
+    (folder / "sub").mkdir()
+    for output, key, named in attacks:
+        completed = render(renderer, tmp_path, job_for(scene, tmp_path, output=output,
+                                                       reference=str(reference)))
+        assert_refused(completed, f"{key}: ", named)
+        assert {path: path.read_bytes() for path in inputs} == inputs, output
+        assert not (tmp_path / "x.img").exists()
+
+
+def test_outputs_on_non_regular_files_are_refused_before_rendering(renderer, folder, tmp_path):
+    scene = write_scene(folder, "a.gltf", scene_json("mesh.bin"))
+    os.mkfifo(tmp_path / "fifo")
+    (tmp_path / "folder.exr").mkdir()
+    # A link to a device: had the check been missing, the rename would replace the link only.
+    (tmp_path / "full.png").symlink_to("/dev/full")
+    for key, target, kind in [("exr", "folder.exr", "a directory"), ("exr", "fifo", "a fifo"),
+                              ("png", "full.png", "a character device")]:
+        completed = render(renderer, tmp_path,
+                           job_for(scene, tmp_path, output={key: str(tmp_path / target)}))
+        assert_refused(completed, f"output.{key}: ", kind)
+    assert (tmp_path / "full.png").is_symlink() and (tmp_path / "folder.exr").is_dir()
+    assert sorted(p.name for p in tmp_path.iterdir()) == [
+        "fifo", "folder.exr", "full.png", "job.json", "scene", "secret.bin"]

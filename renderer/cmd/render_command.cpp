@@ -6,6 +6,7 @@
 #include <iterator>
 #include <thread>
 
+#include "cmd/output_targets.h"
 #include "cmd/result_line.h"
 #include "image/image_io.h"
 #include "image/metrics.h"
@@ -65,6 +66,7 @@ PreparedJob prepare(const std::string& source) {
                                         std::to_string(prepared.reference->width) + "x" +
                                         std::to_string(prepared.reference->height));
   }
+  check_output_targets(job, prepared.scene.files_read);
   prepared.load_seconds = seconds_since(start);
   return prepared;
 }
