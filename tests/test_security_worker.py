@@ -249,3 +249,22 @@ def test_outputs_on_non_regular_files_are_refused_before_rendering(renderer, fol
     assert (tmp_path / "full.png").is_symlink() and (tmp_path / "folder.exr").is_dir()
     assert sorted(p.name for p in tmp_path.iterdir()) == [
         "fifo", "folder.exr", "full.png", "job.json", "scene", "secret.bin"]
+
+
+# ------------------------------------------------------------------------------------------
+# Item 8: coordinates Embree cannot trace
+
+def test_nodes_placed_beyond_the_traceable_range_are_refused(renderer, folder, tmp_path):
+    for node, translation in [(1, [1.9e18, 0, 0]), (0, [0, -3e16, 0])]:
+        document = scene_json("mesh.bin")
+        document["nodes"][node]["translation"] = translation
+        scene = write_scene(folder, "far.gltf", document)
+        completed = render(renderer, tmp_path, job_for(scene, tmp_path))
+        assert_refused(completed, "far.gltf", f"nodes[{node}]", "1e+15")
+    # The control: far from the origin but inside the range, camera and quad together.
+    document = scene_json("mesh.bin")
+    for node in document["nodes"]:
+        node["translation"] = [0, 0, 1e14]
+    document["nodes"][0]["scale"] = [1e9, 1e9, 1e9]  # wider than float spacing there (8e6)
+    assert render(renderer, tmp_path,
+                  job_for(write_scene(folder, "near.gltf", document), tmp_path)).returncode == 0

@@ -36,9 +36,12 @@ namespace {
 // memory; the heaviest shipped scene has about 1 M triangles.
 constexpr size_t kMaxTriangles = 50'000'000;
 constexpr size_t kMaxVertices = 150'000'000;
-// A coordinate beyond this is an exporter bug, not geometry: float products of such values
-// overflow in intersection tests.
-constexpr double kAbsurdCoordinate = 1e20;
+// The largest coordinate the renderer traces. Embree rejects (asserts on) a ray whose origin
+// exceeds FLT_LARGE = 1.844e18 in any coordinate, and hit points, offsets and bounding boxes
+// must stay below it too; float spacing at 1e15 is already 1.3e8, so nothing real lives beyond.
+// A node placed beyond it (a camera, a mesh) is refused; a vertex beyond it is an exporter bug
+// and its triangles are dropped and counted.
+constexpr double kMaxCoordinate = 1e15;
 
 // The renderer uses no textures, so images are never decoded (also keeps stb_image, compiled
 // into Debian's tinygltf, away from untrusted bytes). Counts what it skipped.
@@ -124,6 +127,18 @@ bool is_finite(const glm::dmat4& m) {
   return true;
 }
 
+bool is_traceable(const glm::dvec3& p) {
+  return std::abs(p.x) <= kMaxCoordinate && std::abs(p.y) <= kMaxCoordinate && std::abs(p.z) <= kMaxCoordinate;
+}
+
+void require_traceable_position(const glm::dvec3& p, const std::string& key) {
+  if (is_traceable(p)) return;
+  std::ostringstream got;
+  got << "placed at (" << p.x << ", " << p.y << ", " << p.z << "); expected every coordinate within ±"
+      << kMaxCoordinate << ", the largest the renderer traces";
+  throw InputError(key, got.str());
+}
+
 // The node's local transform: `matrix` (column-major) or T * R * S (glTF 2.0 spec, 3.5.3).
 glm::dmat4 local_transform(const tinygltf::Node& node, const std::string& key) {
   if (!node.matrix.empty()) {
@@ -202,7 +217,7 @@ class SceneBuilder {
     warnings_.add("triangles dropped: degenerate (zero area)", degenerate_triangles_);
     warnings_.add("of them emissive, their light lost: too small for float at their coordinates",
                   degenerate_emitters_);
-    warnings_.add("triangles dropped: non-finite or absurd (|x| > 1e20) vertex",
+    warnings_.add("triangles dropped: non-finite or absurd (|x| > 1e15) vertex",
                   non_finite_triangles_);
     warnings_.add("textures ignored", model_.textures.size());
     warnings_.add("skins ignored", model_.skins.size());
@@ -260,6 +275,7 @@ class SceneBuilder {
       const tinygltf::Node& node = model_.nodes[next.node];
       const glm::dmat4 world_from_node = next.world_from_parent * local_transform(node, key);
       if (!is_finite(world_from_node)) throw InputError(key, "a finite transform");
+      require_traceable_position(glm::dvec3(world_from_node[3]), key);
       if (node.mesh >= 0) add_mesh_instance(node.mesh, world_from_node);
       if (node.camera >= 0) add_camera(node.camera, world_from_node);
       count_unsupported_extensions(node.extensions);
@@ -325,9 +341,7 @@ class SceneBuilder {
     std::vector<char> usable(positions.size());
     for (size_t i = 0; i < positions.size(); ++i) {
       const glm::dvec3 world = glm::dvec3(world_from_object * glm::dvec4(positions[i], 1.0));
-      usable[i] = std::isfinite(world.x) && std::isfinite(world.y) && std::isfinite(world.z) &&
-                  std::abs(world.x) <= kAbsurdCoordinate && std::abs(world.y) <= kAbsurdCoordinate &&
-                  std::abs(world.z) <= kAbsurdCoordinate;
+      usable[i] = is_traceable(world);
       scene_.positions.emplace_back(world);
     }
     for (glm::uvec3 triangle : assemble_triangles(sequence, mode)) {

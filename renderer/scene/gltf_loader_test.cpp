@@ -222,7 +222,7 @@ TEST(ShippedScenes, BrokenGeometryLoadsWithCountedWarnings) {
       "1 uses of unsupported extension KHR_materials_clearcoat ignored",
       "1 NORMAL attributes ignored (the renderer shades with geometric normals)",
       "2 triangles dropped: degenerate (zero area)",
-      "2 triangles dropped: non-finite or absurd (|x| > 1e20) vertex",
+      "2 triangles dropped: non-finite or absurd (|x| > 1e15) vertex",
       "1 textures ignored",
   };
   EXPECT_EQ(scene.warnings, expected);
