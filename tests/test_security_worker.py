@@ -268,3 +268,20 @@ def test_nodes_placed_beyond_the_traceable_range_are_refused(renderer, folder, t
     document["nodes"][0]["scale"] = [1e9, 1e9, 1e9]  # wider than float spacing there (8e6)
     assert render(renderer, tmp_path,
                   job_for(write_scene(folder, "near.gltf", document), tmp_path)).returncode == 0
+
+
+# ------------------------------------------------------------------------------------------
+# Item 12: messages quote at most a short prefix of any input
+
+def test_a_huge_input_costs_one_short_line(renderer, folder, tmp_path):
+    payload = base64.b64encode(os.urandom(3 << 20)).decode()  # a 4 MB data URI
+    scene = write_scene(folder, "big.gltf",
+                        scene_json("data:application/octet-stream;base64," + payload))
+    completed = render(renderer, tmp_path, job_for(scene, tmp_path))
+    assert_refused(completed, "big.gltf")
+    assert len(completed.stdout) < 1500
+    job = job_for(scene, tmp_path, resolution=[1] * (1 << 20))
+    completed = render(renderer, tmp_path, job)
+    assert_refused(completed, "resolution", "…")
+    job = job_for(scene, tmp_path, sampler={"type": "x" * (1 << 20)})
+    assert_refused(render(renderer, tmp_path, job), "sampler")

@@ -38,14 +38,14 @@ RouletteMode roulette_mode(const std::string& name) {
 
 void require_file(const fs::path& path, const std::string& key_path) {
   std::error_code error;
-  if (!fs::is_regular_file(path, error)) throw InputError(key_path, "file not found: \"" + path.string() + "\"");
+  if (!fs::is_regular_file(path, error)) throw InputError(key_path, "file not found: " + quoted_prefix(path.string()));
 }
 
 void require_parent_directory(const fs::path& path, const std::string& key_path) {
   const fs::path parent = path.parent_path();
   std::error_code error;
   if (!parent.empty() && !fs::is_directory(parent, error))
-    throw InputError(key_path, "directory does not exist: \"" + parent.string() + "\"");
+    throw InputError(key_path, "directory does not exist: " + quoted_prefix(parent.string()));
 }
 
 std::optional<fs::path> optional_path(JsonReader& reader, const std::string& key) {
@@ -59,11 +59,11 @@ glm::dvec3 parse_rgb(JsonReader& reader, const std::string& key) {
   const nlohmann::json& v = reader.value(key);
   if (v.is_null()) return glm::dvec3(0.0);
   const std::string where = reader.key_path(key);
-  if (!v.is_array() || v.size() != 3) throw InputError(where, "expected [r, g, b], got " + v.dump());
+  if (!v.is_array() || v.size() != 3) throw InputError(where, "expected [r, g, b], got " + shown_json(v));
   glm::dvec3 rgb;
   for (int c = 0; c < 3; ++c) {
     if (!v[c].is_number() || !(v[c].get<double>() >= 0.0) || !(v[c].get<double>() <= 1e30))
-      throw InputError(where + "[" + std::to_string(c) + "]", "expected a finite number >= 0, got " + v[c].dump());
+      throw InputError(where + "[" + std::to_string(c) + "]", "expected a finite number >= 0, got " + shown_json(v[c]));
     rgb[c] = v[c].get<double>();
   }
   return rgb;
@@ -72,11 +72,11 @@ glm::dvec3 parse_rgb(JsonReader& reader, const std::string& key) {
 void parse_resolution(JsonReader& reader, Job& job) {
   const nlohmann::json& v = reader.value("resolution");
   if (v.is_null()) return;
-  if (!v.is_array() || v.size() != 2) throw InputError("resolution", "expected [width, height], got " + v.dump());
+  if (!v.is_array() || v.size() != 2) throw InputError("resolution", "expected [width, height], got " + shown_json(v));
   for (int i = 0; i < 2; ++i) {
     if (!v[i].is_number_integer() || v[i].get<int64_t>() < 1 || v[i].get<int64_t>() > kMaxResolution)
       throw InputError("resolution[" + std::to_string(i) + "]",
-                       "expected an integer in [1, " + std::to_string(kMaxResolution) + "], got " + v[i].dump());
+                       "expected an integer in [1, " + std::to_string(kMaxResolution) + "], got " + shown_json(v[i]));
   }
   job.width = v[0].get<uint32_t>();
   job.height = v[1].get<uint32_t>();

@@ -11,8 +11,14 @@
 #include <nlohmann/json.hpp>
 
 #include "util/input_error.h"
+#include "util/printable.h"
 
 namespace mcrt {
+
+// A value as a message quotes it: its compact JSON, at most a short prefix.
+inline std::string shown_json(const nlohmann::json& value) {
+  return printable_prefix(value.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace), kQuotedPrefixBytes);
+}
 
 class JsonReader {
  public:
@@ -39,11 +45,11 @@ class JsonReader {
                   int64_t max = std::numeric_limits<int64_t>::max()) {
     const nlohmann::json& v = value(key);
     if (v.is_null()) return fallback;
-    if (!v.is_number_integer()) throw InputError(key_path(key), expected_integer(min, max) + ", got " + v.dump());
+    if (!v.is_number_integer()) throw InputError(key_path(key), expected_integer(min, max) + ", got " + shown_json(v));
     const int64_t i = v.is_number_unsigned() && v.get<uint64_t>() > uint64_t(std::numeric_limits<int64_t>::max())
                           ? std::numeric_limits<int64_t>::max()
                           : v.get<int64_t>();
-    if (i < min || i > max) throw InputError(key_path(key), expected_integer(min, max) + ", got " + v.dump());
+    if (i < min || i > max) throw InputError(key_path(key), expected_integer(min, max) + ", got " + shown_json(v));
     return i;
   }
 
@@ -52,17 +58,17 @@ class JsonReader {
     const nlohmann::json& v = value(key);
     if (v.is_null()) return fallback;
     const std::string range = std::string(min_exclusive ? "(" : "[") + format(min) + ", " + format(max) + "]";
-    if (!v.is_number()) throw InputError(key_path(key), "expected a number in " + range + ", got " + v.dump());
+    if (!v.is_number()) throw InputError(key_path(key), "expected a number in " + range + ", got " + shown_json(v));
     const double d = v.get<double>();
     if (!(d <= max) || !(min_exclusive ? d > min : d >= min))
-      throw InputError(key_path(key), "expected a number in " + range + ", got " + v.dump());
+      throw InputError(key_path(key), "expected a number in " + range + ", got " + shown_json(v));
     return d;
   }
 
   bool boolean(const std::string& key, bool fallback) {
     const nlohmann::json& v = value(key);
     if (v.is_null()) return fallback;
-    if (!v.is_boolean()) throw InputError(key_path(key), "expected true or false, got " + v.dump());
+    if (!v.is_boolean()) throw InputError(key_path(key), "expected true or false, got " + shown_json(v));
     return v.get<bool>();
   }
 
@@ -73,7 +79,7 @@ class JsonReader {
       if (required) throw InputError(key_path(key), "required, expected a string");
       return fallback;
     }
-    if (!v.is_string()) throw InputError(key_path(key), "expected a string, got " + v.dump());
+    if (!v.is_string()) throw InputError(key_path(key), "expected a string, got " + shown_json(v));
     return v.get<std::string>();
   }
 
@@ -84,13 +90,13 @@ class JsonReader {
       if (s == c) return s;
     std::string list;
     for (const std::string& c : choices) list += (list.empty() ? "\"" : ", \"") + c + "\"";
-    throw InputError(key_path(key), "expected one of " + list + ", got \"" + s + "\"");
+    throw InputError(key_path(key), "expected one of " + list + ", got " + quoted_prefix(s));
   }
 
   // Every key of the object was read, or the first stray one is an error.
   void finish() const {
     for (const auto& [key, unused] : object_.items())
-      if (!read_.count(key)) throw InputError(key_path(key), "unknown key");
+      if (!read_.count(key)) throw InputError(key_path(printable_prefix(key, kQuotedPrefixBytes)), "unknown key");
   }
 
  private:
