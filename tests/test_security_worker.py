@@ -285,3 +285,22 @@ def test_a_huge_input_costs_one_short_line(renderer, folder, tmp_path):
     assert_refused(completed, "resolution", "…")
     job = job_for(scene, tmp_path, sampler={"type": "x" * (1 << 20)})
     assert_refused(render(renderer, tmp_path, job), "sampler")
+
+
+# ------------------------------------------------------------------------------------------
+# Item 11: a job needing more memory than the machine gives is refused before allocating
+
+def _limit_address_space(gib: int):
+    return lambda: resource.setrlimit(resource.RLIMIT_AS, (gib << 30, gib << 30))
+
+
+def test_a_job_larger_than_the_memory_available_is_refused(renderer, folder, tmp_path):
+    scene = write_scene(folder, "a.gltf", scene_json("mesh.bin"))
+    huge = job_for(scene, tmp_path, resolution=[16384, 16384], spp=1048576)
+    # A 4 GiB address-space limit, as a container or `ulimit -v` sets: the film alone needs 14.
+    completed = render(renderer, tmp_path, huge, preexec_fn=_limit_address_space(4))
+    assert_refused(completed, "resolution", "16384x16384", "GiB")
+    assert not (tmp_path / "out.exr").exists()
+    # The control: a small job renders under the same limit.
+    small = job_for(scene, tmp_path, resolution=[64, 64])
+    assert render(renderer, tmp_path, small, preexec_fn=_limit_address_space(4)).returncode == 0

@@ -4,6 +4,7 @@ add_executable(mcrt-render
   compare_command.cpp
   embree_bound.cpp
   main.cpp
+  memory_budget.cpp
   output_targets.cpp
   render_command.cpp
   sampling_commands.cpp

@@ -6,6 +6,7 @@
 #include <iterator>
 #include <thread>
 
+#include "cmd/memory_budget.h"
 #include "cmd/output_targets.h"
 #include "cmd/result_line.h"
 #include "image/image_io.h"
@@ -67,6 +68,7 @@ PreparedJob prepare(const std::string& source) {
                                         std::to_string(prepared.reference->height));
   }
   check_output_targets(job, prepared.scene.files_read);
+  require_memory_for(job, prepared.scene);
   prepared.load_seconds = seconds_since(start);
   return prepared;
 }
