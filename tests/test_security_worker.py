@@ -14,12 +14,14 @@ import subprocess
 from pathlib import Path
 
 import pytest
+from conftest import SCENES
+from test_faults_storage import _mount, mount_point  # noqa: F401 (a fixture)
 
 QUAD = [(-1, -1, -2), (1, -1, -2), (1, 1, -2), (-1, -1, -2), (1, 1, -2), (-1, 1, -2)]
 QUAD_BYTES = b"".join(struct.pack("<3f", *p) for p in QUAD)  # 72 bytes, facing the camera
 
 
-def scene_json(buffer_uri: str, byte_length=len(QUAD_BYTES), **extra) -> dict:
+def scene_json(buffer_uri: str, byte_length: int | None = None, **extra) -> dict:
     """An emissive quad in front of a camera, its positions in one buffer at `buffer_uri`."""
     scene = {
         "asset": {"version": "2.0"},
@@ -31,7 +33,7 @@ def scene_json(buffer_uri: str, byte_length=len(QUAD_BYTES), **extra) -> dict:
         "accessors": [{"bufferView": 0, "componentType": 5126, "count": len(QUAD),
                        "type": "VEC3", "min": [-1, -1, -2], "max": [1, 1, -2]}],
         "bufferViews": [{"buffer": 0, "byteLength": len(QUAD_BYTES)}],
-        "buffers": [{"uri": buffer_uri, "byteLength": byte_length}],
+        "buffers": [{"uri": buffer_uri, "byteLength": byte_length or len(QUAD_BYTES)}],
     }
     scene.update(extra)
     return scene
@@ -249,6 +251,26 @@ def test_outputs_on_non_regular_files_are_refused_before_rendering(renderer, fol
     assert (tmp_path / "full.png").is_symlink() and (tmp_path / "folder.exr").is_dir()
     assert sorted(p.name for p in tmp_path.iterdir()) == [
         "fifo", "folder.exr", "full.png", "job.json", "scene", "secret.bin"]
+
+
+def test_a_failed_write_keeps_the_previous_image(renderer, folder, tmp_path,
+                                                 mount_point):  # noqa: F811 (the fixture)
+    """Outputs go to a temporary file beside the target, renamed into place when complete: a
+    full disk (a real 64 KiB tmpfs) costs the new image only."""
+    scene = write_scene(folder, "a.gltf", scene_json("mesh.bin"))
+    full = mount_point("full")
+    _mount("-t", "tmpfs", "-o", "size=64k", "tmpfs", full)
+    for key in ["exr", "png"]:
+        previous = full / f"image.{key}"
+        small = job_for(scene, tmp_path, output={key: str(previous)})
+        assert render(renderer, tmp_path, small).returncode == 0
+        before = previous.read_bytes()
+        large = job_for(SCENES / "cornell-box.gltf", tmp_path, resolution=[256, 256],
+                        output={key: str(previous), "aovs": True})  # at 1 spp, noise
+        completed = render(renderer, tmp_path, large)
+        assert completed.returncode == 1 and "cannot write" in completed.stderr, completed.stderr
+        assert previous.read_bytes() == before
+    assert sorted(p.name for p in full.iterdir()) == ["image.exr", "image.png"]
 
 
 # ------------------------------------------------------------------------------------------
