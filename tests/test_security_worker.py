@@ -156,7 +156,9 @@ def test_refusals_leak_nothing_about_files_outside(renderer, folder, tmp_path):
     """No size, content or existence of an outside file in any message (was: "File size
     mismatch : /etc/shadow, requestedBytes 1221, but got 631")."""
     (tmp_path / "secret.bin").write_bytes(b"S3CR3T" * 105 + b"x")  # 631 bytes
-    for uri in ["../secret.bin", "../no-such-file.bin", "data:/../../secret.bin"]:
+    # %C0%80 and %ff decode to bytes that are not UTF-8: the result line must still be JSON.
+    for uri in ["../secret.bin", "../no-such-file.bin", "data:/../../secret.bin",
+                "%C0%80%ff/../../secret.bin"]:
         scene = write_scene(folder, "s.gltf", scene_json(uri, byte_length=1221))
         completed = render(renderer, tmp_path, job_for(scene, tmp_path))
         assert_refused(completed, "outside" if "data" not in uri else "data:")

@@ -5,6 +5,8 @@ target_link_libraries(mcrt_scene PUBLIC mcrt_util glm::glm PRIVATE TinyGLTF::Tin
 
 mcrt_add_test(gltf_loader_test gltf_loader_test.cpp)
 target_link_libraries(gltf_loader_test PRIVATE mcrt_scene)
+mcrt_add_test(scene_folder_test scene_folder_test.cpp)
+target_link_libraries(scene_folder_test PRIVATE mcrt_scene TinyGLTF::TinyGLTF)
 
 # The committed scenes must be what scripts/generate_scenes.py writes, byte for byte.
 find_package(Python3 COMPONENTS Interpreter)

@@ -61,14 +61,17 @@ std::string_view json_text(std::string_view bytes, bool binary) {
   return length <= bytes.size() - 20 ? bytes.substr(20, length) : bytes.substr(12);
 }
 
-// tinygltf's error text, one short printable line: it quotes URIs and values whole.
+// tinygltf's error text, one short printable line: it quotes URIs and values whole. A line
+// keeps its own words and about kQuotedPrefixBytes of what it quotes.
+constexpr size_t kParserLineBytes = kQuotedPrefixBytes + 40;
+
 std::string short_parser_error(const std::string& error) {
   std::istringstream lines(error);
   std::string joined;
   for (std::string line; std::getline(lines, line);) {
     if (line.empty()) continue;
     if (!joined.empty()) joined += "; ";
-    joined += printable_prefix(line, 2 * kQuotedPrefixBytes);
+    joined += printable_prefix(line, kParserLineBytes);
   }
   return joined.empty() ? "unreadable" : joined;
 }
@@ -112,7 +115,7 @@ tinygltf::Model parse_gltf(std::string_view bytes, SceneFolder& folder, WarningT
   }
   std::istringstream lines(warning);
   for (std::string line; std::getline(lines, line);) {
-    if (!line.empty()) warnings.add("tinygltf warning: " + printable_prefix(line, 2 * kQuotedPrefixBytes));
+    if (!line.empty()) warnings.add("tinygltf warning: " + printable_prefix(line, kParserLineBytes));
   }
   warnings.add("images not decoded", skipped_images);
   return model;
