@@ -18,14 +18,16 @@ ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
 
 scratch=$(mktemp -d)
 trap 'rm -rf "$scratch"' EXIT
-for harness in fuzz_job_parser:renderer/render/fuzz_corpus fuzz_gltf_loader:renderer/scene/fuzz_corpus; do
-  name=${harness%%:*}
-  seeds=${harness#*:}
+# Each harness with its seed corpus (the attacks of issue 11 among them) and its dictionary
+# (keys, nesting runs, data: and path forms of URIs), beside it in the harness's folder.
+for harness in renderer/render/fuzz_job_parser renderer/scene/fuzz_gltf_loader; do
+  name=$(basename "$harness")
+  seeds=$(dirname "$harness")/fuzz_corpus
   mkdir -p "$scratch/$name"
   echo "== fuzzing $name for ${seconds} s"
   # -timeout: an input taking over 10 s is a hang; -rss_limit_mb: a runaway allocation is a bug.
   if ! build-sanitize/bin/$name -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 -max_len=8192 \
-      -print_final_stats=1 "$scratch/$name" "$seeds" >"$scratch/$name.log" 2>&1; then
+      -dict="$harness.dict" -print_final_stats=1 "$scratch/$name" "$seeds" >"$scratch/$name.log" 2>&1; then
     tail -n 60 "$scratch/$name.log"
     echo "fuzz: $name failed (crash, leak, timeout or out-of-memory above)"
     exit 1
