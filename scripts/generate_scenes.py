@@ -524,6 +524,30 @@ def disk_light():
     return scene
 
 
+def multi_light():
+    """A floor under three one-sided lights of unequal power per area at y = 1, facing down: a
+    small bright square, a large dim rectangle and an irregular pentagon (its fan triangles differ
+    in area). Light picking by power matters here, unlike in scenes with one light of equal-area
+    triangles; from any point below y = 1 no light hides another."""
+    scene = Scene(extras={"light_height": 1.0, "floor_albedo": 0.5})
+    floor = scene.mesh("floor", scene.material(lambertian("floor", (0.5, 0.5, 0.5))))
+    floor.add_rectangle_y(-3.0, 3.0, -3.0, 3.0, 0.0, (0.0, 1.0, 0.0))
+    down = (0.0, -1.0, 0.0)
+    for name, radiance, corners in [
+            ("small_bright", (20.0, 16.0, 12.0),
+             [(-1.2, 1.0, -0.2), (-0.8, 1.0, -0.2), (-0.8, 1.0, 0.2), (-1.2, 1.0, 0.2)]),
+            ("large_dim", (1.0, 2.0, 3.0),
+             [(-0.4, 1.0, -0.5), (0.4, 1.0, -0.5), (0.4, 1.0, 0.3), (-0.4, 1.0, 0.3)]),
+            ("pentagon", (6.0, 6.0, 6.0),
+             [(0.7, 1.0, 0.0), (1.1, 1.0, -0.3), (1.45, 1.0, 0.1), (1.3, 1.0, 0.5),
+              (0.8, 1.0, 0.45)])]:
+        light = scene.mesh(name, scene.material(lambertian(name, (0.0, 0.0, 0.0), radiance)))
+        light.add_convex_polygon(corners, down)
+    scene.cameras.append(Camera("camera", (0.0, 0.8, 3.0), (0.0, 0.2, 0.0), math.radians(45.0),
+                                0.01))
+    return scene
+
+
 # ---------------------------------------------------------------------------------------------
 # Test data for the loader: what a careless exporter writes
 
@@ -626,6 +650,7 @@ def committed_scenes():
         "cornell-box-offset-1e5.gltf": lambda: cornell_box(place_offset=(1e5, 1e5, 1e5)),
         "cornell-box-tiny-light.gltf": lambda: cornell_box(light_area_scale=1e-6),
         "disk-light.gltf": disk_light,
+        "multi-light.gltf": multi_light,
         "broken-geometry.gltf": broken_geometry,
     }
 
