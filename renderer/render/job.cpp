@@ -195,6 +195,13 @@ Job parse_job(const nlohmann::json& job_json) {
   if (job.reference) require_file(*job.reference, "reference");
   // Building the sampler once validates its whole spec before any rendering.
   make_sampler(job.sampler, "sampler", job.spp, job.seed);
+  // Adaptive sampling gives pixels partial sets: the first k < spp samples of a set. Every
+  // randomized sampler is unbiased on those except hammersley (render/partial_sets_test.cpp).
+  if (job.adaptive && job.sampler.value("type", "") == "hammersley")
+    throw InputError("sampler.type",
+                     "a sampler whose first samples in a pixel cover all of it, for adaptive sampling "
+                     "(hammersley's dimension 0 is (i + u) / spp: a pixel's first k samples lie in its "
+                     "first k / spp); got hammersley");
 
   job.canonical = canonical_json(job);
   job.hash = hash_of(job.canonical);
