@@ -29,21 +29,28 @@ ROOT = Path(__file__).resolve().parent.parent
 
 # file -> (build targets, ctest regex of the tests that exercise it)
 RENDER_TARGETS = ["render_test"]
+SAMPLER_TARGETS = ["samplers_test", "render_test"]
 TARGETS = {
-    "renderer/render/path_tracer.cpp": (RENDER_TARGETS, r"^(WhiteFurnace|ClosedEnclosure|RussianRoulette|"
-                                        r"NextEventEstimation|DiskLight|MultiLight|DimensionMap)\."),
-    "renderer/render/lights.cpp": (RENDER_TARGETS, r"^(LightSampling|MultiLight|NextEventEstimation|"
-                                   r"DiskLight|ClosedEnclosure)\."),
-    "renderer/render/bsdf.cpp": (RENDER_TARGETS, r"^(BsdfSampling|LambertPdf|WhiteFurnace|"
-                                 r"ClosedEnclosure|NextEventEstimation)\."),
-    "renderer/render/bsdf.h": (RENDER_TARGETS, r"^(BsdfSampling|LambertPdf|WhiteFurnace|MultiLight|"
-                               r"NextEventEstimation)\."),
-    "renderer/render/mis.h": (RENDER_TARGETS, r"^(PowerHeuristic|NextEventEstimation|MultiLight)\."),
-    "renderer/render/dimensions.h": (RENDER_TARGETS, r"^(DimensionMap|NextEventEstimation|Determinism)\."),
+    "renderer/render/path_tracer.cpp": (
+        RENDER_TARGETS, r"^(WhiteFurnace|ClosedEnclosure|RussianRoulette|NextEventEstimation|"
+                        r"DiskLight|MultiLight|DimensionMap)\."),
+    "renderer/render/lights.cpp": (
+        RENDER_TARGETS, r"^(LightSampling|MultiLight|NextEventEstimation|DiskLight|"
+                        r"ClosedEnclosure)\."),
+    "renderer/render/bsdf.cpp": (
+        RENDER_TARGETS, r"^(BsdfSampling|LambertPdf|WhiteFurnace|ClosedEnclosure|"
+                        r"NextEventEstimation)\."),
+    "renderer/render/bsdf.h": (
+        RENDER_TARGETS, r"^(BsdfSampling|LambertPdf|WhiteFurnace|MultiLight|"
+                        r"NextEventEstimation)\."),
+    "renderer/render/mis.h": (
+        RENDER_TARGETS, r"^(PowerHeuristic|NextEventEstimation|MultiLight)\."),
+    "renderer/render/dimensions.h": (
+        RENDER_TARGETS, r"^(DimensionMap|NextEventEstimation|Determinism)\."),
     "renderer/samplers/latin_hypercube_sampler.cpp": (
-        ["samplers_test", "render_test"], r"^(PartialSampleSets|Unbiasedness|SamplerContract|LatinHypercube)"),
+        SAMPLER_TARGETS, r"^(PartialSampleSets|Unbiasedness|SamplerContract|LatinHypercube)"),
     "renderer/samplers/stratified_sampler.cpp": (
-        ["samplers_test", "render_test"], r"^(PartialSampleSets|Unbiasedness|SamplerContract|Stratified)"),
+        SAMPLER_TARGETS, r"^(PartialSampleSets|Unbiasedness|SamplerContract|Stratified)"),
 }
 
 
@@ -61,8 +68,8 @@ def build(build_dir, targets):
 
 
 def tests_pass(build_dir, regex, timeout):
-    code, _ = run(["ctest", "--test-dir", str(build_dir), "-j2", "-R", regex, "--timeout", str(timeout)],
-                  timeout=timeout * 20)
+    code, _ = run(["ctest", "--test-dir", str(build_dir), "-j2", "-R", regex,
+                   "--timeout", str(timeout)], timeout=timeout * 20)
     return code == 0
 
 
@@ -97,8 +104,9 @@ def main():
     with tempfile.TemporaryDirectory() as folder:
         queues = {}
         for relative, (targets, regex) in files.items():
-            if not build(args.build_dir, targets) or not tests_pass(args.build_dir, regex, args.test_timeout):
-                sys.exit(f"mutation_cpp: the unmutated build or tests fail for {relative}; fix that first")
+            if not (build(args.build_dir, targets)
+                    and tests_pass(args.build_dir, regex, args.test_timeout)):
+                sys.exit(f"mutation_cpp: the unmutated build or tests fail for {relative}")
             mutant_folder = Path(folder) / relative.replace("/", "_")
             mutant_folder.mkdir()
             queues[relative] = generate_mutants(ROOT / relative, mutant_folder)
@@ -108,7 +116,8 @@ def main():
         while time.monotonic() < deadline and any(
                 tested[f] < args.per_file and queues[f] for f in files):
             for relative, (targets, regex) in files.items():
-                if tested[relative] >= args.per_file or not queues[relative] or time.monotonic() > deadline:
+                if (tested[relative] >= args.per_file or not queues[relative]
+                        or time.monotonic() > deadline):
                     continue
                 mutant = queues[relative].pop()
                 source = ROOT / relative
@@ -123,7 +132,8 @@ def main():
                 finally:
                     source.write_bytes(original)
                 tally["killed" if killed else "survived"] += 1
-                print(f"{'killed  ' if killed else 'SURVIVED'} {relative} {mutant.name}", flush=True)
+                verdict = "killed  " if killed else "SURVIVED"
+                print(f"{verdict} {relative} {mutant.name}", flush=True)
                 if not killed:
                     survivors.append("".join(difflib.unified_diff(
                         original.decode().splitlines(True), mutant.read_text().splitlines(True),

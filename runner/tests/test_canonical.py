@@ -3,8 +3,15 @@ helpers the planner composes jobs with."""
 
 import hashlib
 
-from mcrt.canonical import (canonical_json, deep_merge, digest, file_checksum, flatten, get_path,
-                            set_path)
+from mcrt.canonical import (
+    canonical_json,
+    deep_merge,
+    digest,
+    file_checksum,
+    flatten,
+    get_path,
+    set_path,
+)
 
 
 def test_canonical_json_sorts_keys_without_whitespace_and_keeps_unicode():
