@@ -80,3 +80,11 @@ def test_config_key_path_prefers_the_most_specific_entry():
     assert config_key_path(provenance, "sampler.type") == "axes.sampler[1].type"
     assert config_key_path(provenance, "") == "base_job"
     assert config_key_path({}, "spp") == "base_job.spp"
+
+
+def test_axis_values_are_copied_into_each_job(write_config, scene):
+    nested = {"type": "sobol", "tuning": {"level": 1}}  # the planner does not read job values
+    study = load_study(write_config(study_config(scene, axes={"spp": [1, 4], "sampler": [nested]})))
+    jobs = expand_jobs(study)
+    jobs[0].job["sampler"]["tuning"]["level"] = 2
+    assert [j.job["sampler"] for j in jobs[2:]] == [nested, nested]
