@@ -16,7 +16,7 @@ part=${1:-all}
 [ $# -gt 0 ] && shift
 
 if [ "$part" = all ] || [ "$part" = python ]; then
-  echo "== mutmut: runner/mcrt (canonical, references, jobs, student_t)"
+  echo "== mutmut: runner/mcrt (canonical, references, jobs)"
   # mutmut works in runner/mutants/, a copy it makes; the score is in `mutmut results`.
   (cd runner && rm -rf mutants && "$VENV_BIN/mutmut" run --max-children 2 >/dev/null &&
      "$VENV_BIN/mutmut" results --all true | awk '{print $NF}' | sort | uniq -c)

@@ -43,8 +43,9 @@ TARGETS = {
     "renderer/render/bsdf.h": (
         RENDER_TARGETS, r"^(BsdfSampling|LambertPdf|WhiteFurnace|MultiLight|"
                         r"NextEventEstimation)\."),
-    "renderer/render/mis.h": (
-        RENDER_TARGETS, r"^(PowerHeuristic|NextEventEstimation|MultiLight)\."),
+    "renderer/render/sampling_math.h": (
+        RENDER_TARGETS, r"^(PowerHeuristic|HemisphereWarps|BsdfSampling|LightSampling|"
+                        r"NextEventEstimation|MultiLight)\."),
     "renderer/render/dimensions.h": (
         RENDER_TARGETS, r"^(DimensionMap|NextEventEstimation|Determinism)\."),
     "renderer/samplers/latin_hypercube_sampler.cpp": (

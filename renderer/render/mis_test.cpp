@@ -2,7 +2,7 @@
 // so an image test cannot tell the power heuristic from the balance heuristic; these numbers can.
 #include <gtest/gtest.h>
 
-#include "render/mis.h"
+#include "render/sampling_math.h"
 
 namespace mcrt {
 namespace {
@@ -13,6 +13,13 @@ TEST(PowerHeuristic, SquaresThePdfs) {
   EXPECT_FLOAT_EQ(power_heuristic(1.0f, 3.0f), 0.1f);   // balance: 1/4
   EXPECT_FLOAT_EQ(power_heuristic(0.5f, 0.0f), 1.0f);   // the other technique cannot sample it
   EXPECT_NEAR(power_heuristic(1e-3f, 1e3f), 1e-12f, 1e-15f);
+}
+
+TEST(PowerHeuristic, KeepsItsValueWhereThePdfsSquaresOverflow) {
+  // A tiny light's pdfs reach 1e20: the weight then comes from their quotient.
+  EXPECT_NEAR(power_heuristic(1e20f, 1e19f), 1.0f / 1.01f, 1e-6f);
+  EXPECT_NEAR(power_heuristic(1e19f, 1e20f), 0.01f / 1.01f, 1e-7f);
+  EXPECT_EQ(power_heuristic(0.0f, 0.0f), 0.0f);
 }
 
 TEST(PowerHeuristic, WeightsOfAPairSumToOne) {

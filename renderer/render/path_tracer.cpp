@@ -4,7 +4,6 @@
 
 #include "render/bsdf.h"
 #include "render/dimensions.h"
-#include "render/mis.h"
 #include "render/ray_offset.h"
 #include "render/sampling_math.h"
 

@@ -213,40 +213,47 @@ TEST(BsdfSampling, GlassChoosesReflectionWithFresnelProbability) {
   }
 }
 
-// Light sampling in a scene of lights with unequal power per area (configs/scenes/multi-light):
+// Light sampling, by area and by solid angle, in a scene of lights with unequal power per area
+// (configs/scenes/multi-light):
 // the directions Lights::sample draws from a shading point follow the solid-angle pdf that
 // Lights::pdf_solid_angle reports for whatever a ray in that direction hits, each sample
 // reports that same pdf, and the pdf integrates to 1 over the sphere (every light faces the point).
 TEST(LightSampling, DirectionsFollowTheReportedSolidAnglePdf) {
   const SceneData scene = load_scene("configs/scenes/multi-light.gltf");
   const EmbreeScene geometry(scene);
-  const Lights lights(scene, geometry);
-  ASSERT_FALSE(lights.empty());
-  const auto pdf_toward = [&](const glm::vec3& from, const glm::dvec3& d) {
-    SurfaceHit hit;
-    if (!geometry.intersect(from, glm::vec3(d), hit)) return 0.0;
-    return double(lights.pdf_solid_angle(hit.triangle, from, hit.point));
-  };
-  for (const glm::vec3 from : {glm::vec3(0.0f, 0.001f, 0.0f), glm::vec3(1.6f, 0.5f, -0.7f)}) {
-    const DirectionGrid grid(glm::dvec3(0, 1, 0), 32, 64);
-    Pcg32 rng(51);
-    int inconsistent = 0;
-    double integral = 0.0;
-    const auto result = chi_square_of_directions(
-        grid, kSamples,
-        [&](int, glm::dvec3& d) {
-          LightSample s;
-          if (!lights.sample(from, uniform_2d(rng), s)) return false;
-          d = glm::dvec3(s.direction);
-          const double reported = pdf_toward(from, d);
-          inconsistent += !(std::abs(s.pdf_solid_angle - reported) <= 1e-3 * reported);
-          return true;
-        },
-        [&](const glm::dvec3& d) { return pdf_toward(from, d); }, 4, integral, 32);
-    EXPECT_TRUE(result.passed()) << "from " << from.x << "," << from.y << "," << from.z << ": "
-                                 << result.describe();
-    EXPECT_EQ(inconsistent, 0) << "samples whose pdf differs from pdf_solid_angle of their hit";
-    EXPECT_NEAR(integral, 1.0, 1e-2);
+  for (LightSampling strategy : {LightSampling::area, LightSampling::solid_angle}) {
+    const Lights lights(scene, geometry, strategy);
+    ASSERT_FALSE(lights.empty());
+    const auto pdf_toward = [&](const glm::vec3& from, const glm::dvec3& d) {
+      SurfaceHit hit;
+      if (!geometry.intersect(from, glm::vec3(d), hit)) return 0.0;
+      return double(lights.pdf_solid_angle(hit.triangle, from, hit.point));
+    };
+    for (const glm::vec3 from : {glm::vec3(0.0f, 0.001f, 0.0f), glm::vec3(1.6f, 0.5f, -0.7f)}) {
+      const DirectionGrid grid(glm::dvec3(0, 1, 0), 32, 64);
+      Pcg32 rng(51);
+      int inconsistent = 0;
+      double integral = 0.0;
+      const auto result = chi_square_of_directions(
+          grid, kSamples,
+          [&](int, glm::dvec3& d) {
+            LightSample s;
+            if (!lights.sample(from, uniform_2d(rng), s)) return false;
+            d = glm::dvec3(s.direction);
+            const double reported = pdf_toward(from, d);
+            inconsistent += !(std::abs(s.pdf_solid_angle - reported) <= 1e-3 * reported);
+            return true;
+          },
+          [&](const glm::dvec3& d) { return pdf_toward(from, d); }, 4, integral, 32);
+      EXPECT_TRUE(result.passed()) << (strategy == LightSampling::area ? "by area" : "by solid angle")
+                                   << " from " << from.x << "," << from.y << "," << from.z << ": "
+                                   << result.describe();
+      // By solid angle each triangle of a light has its own pdf, and a ray cast at a point on one
+      // triangle's edge may hit its neighbour: a few samples per mille, where a wrong pdf is all.
+      EXPECT_LE(inconsistent, kSamples / 200) 
+          << "samples whose pdf differs from pdf_solid_angle of their hit";
+      EXPECT_NEAR(integral, 1.0, 1e-2);
+    }
   }
 }
 
