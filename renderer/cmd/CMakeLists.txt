@@ -5,6 +5,8 @@ add_executable(mcrt-render
   compare_command.cpp
   embree_bound.cpp
   main.cpp
+  memory_budget.cpp
+  output_targets.cpp
   render_command.cpp
   sampling_commands.cpp
 )

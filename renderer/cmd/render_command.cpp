@@ -5,6 +5,8 @@
 #include <iostream>
 #include <thread>
 
+#include "cmd/memory_budget.h"
+#include "cmd/output_targets.h"
 #include "cmd/result_line.h"
 #include "image/image_io.h"
 #include "image/metrics.h"
@@ -45,6 +47,8 @@ PreparedJob prepare(const std::string& source) {
                                         std::to_string(prepared.reference->width) + "x" +
                                         std::to_string(prepared.reference->height));
   }
+  check_output_targets(job, prepared.scene.files_read);
+  require_memory_for(job, prepared.scene);
   prepared.load_seconds = seconds_since(start);
   return prepared;
 }

@@ -8,6 +8,7 @@
 #include "samplers/sampler.h"
 #include "util/hash.h"
 #include "util/input_error.h"
+#include "util/json_depth.h"
 #include "util/json_reader.h"
 
 namespace mcrt {
@@ -41,14 +42,14 @@ RouletteMode roulette_mode(const std::string& name) {
 
 void require_file(const fs::path& path, const std::string& key_path) {
   std::error_code error;
-  if (!fs::is_regular_file(path, error)) throw InputError(key_path, "file not found: \"" + path.string() + "\"");
+  if (!fs::is_regular_file(path, error)) throw InputError(key_path, "file not found: " + quoted_prefix(path.string()));
 }
 
 void require_parent_directory(const fs::path& path, const std::string& key_path) {
   const fs::path parent = path.parent_path();
   std::error_code error;
   if (!parent.empty() && !fs::is_directory(parent, error))
-    throw InputError(key_path, "directory does not exist: \"" + parent.string() + "\"");
+    throw InputError(key_path, "directory does not exist: " + quoted_prefix(parent.string()));
 }
 
 std::optional<fs::path> optional_path(JsonReader& reader, const std::string& key) {
@@ -62,11 +63,11 @@ glm::dvec3 parse_rgb(JsonReader& reader, const std::string& key) {
   const nlohmann::json& v = reader.value(key);
   if (v.is_null()) return glm::dvec3(0.0);
   const std::string where = reader.key_path(key);
-  if (!v.is_array() || v.size() != 3) throw InputError(where, "expected [r, g, b], got " + v.dump());
+  if (!v.is_array() || v.size() != 3) throw InputError(where, "expected [r, g, b], got " + shown_json(v));
   glm::dvec3 rgb;
   for (int c = 0; c < 3; ++c) {
     if (!v[c].is_number() || !(v[c].get<double>() >= 0.0) || !(v[c].get<double>() <= 1e30))
-      throw InputError(where + "[" + std::to_string(c) + "]", "expected a finite number >= 0, got " + v[c].dump());
+      throw InputError(where + "[" + std::to_string(c) + "]", "expected a finite number >= 0, got " + shown_json(v[c]));
     rgb[c] = v[c].get<double>();
   }
   return rgb;
@@ -75,11 +76,11 @@ glm::dvec3 parse_rgb(JsonReader& reader, const std::string& key) {
 void parse_resolution(JsonReader& reader, Job& job) {
   const nlohmann::json& v = reader.value("resolution");
   if (v.is_null()) return;
-  if (!v.is_array() || v.size() != 2) throw InputError("resolution", "expected [width, height], got " + v.dump());
+  if (!v.is_array() || v.size() != 2) throw InputError("resolution", "expected [width, height], got " + shown_json(v));
   for (int i = 0; i < 2; ++i) {
     if (!v[i].is_number_integer() || v[i].get<int64_t>() < 1 || v[i].get<int64_t>() > kMaxResolution)
       throw InputError("resolution[" + std::to_string(i) + "]",
-                       "expected an integer in [1, " + std::to_string(kMaxResolution) + "], got " + v[i].dump());
+                       "expected an integer in [1, " + std::to_string(kMaxResolution) + "], got " + shown_json(v[i]));
   }
   job.width = v[0].get<uint32_t>();
   job.height = v[1].get<uint32_t>();
@@ -173,10 +174,13 @@ nlohmann::json read_job_json(const std::string& source) {
     if (!file) throw InputError(source, "cannot read the job file");
     text.assign(std::istreambuf_iterator<char>(file), std::istreambuf_iterator<char>());
   }
+  const std::string where = source == "-" ? "stdin" : source;
+  // nlohmann's parser recurses once per level: a deep job would overflow the stack (SIGSEGV).
+  require_nesting_at_most(text, kMaxJobNesting, where);
   try {
     return nlohmann::json::parse(text);
   } catch (const nlohmann::json::parse_error& error) {
-    throw InputError(source == "-" ? "stdin" : source, std::string("invalid JSON: ") + error.what());
+    throw InputError(where, std::string("invalid JSON: ") + error.what());
   }
 }
 
@@ -215,6 +219,13 @@ Job parse_job(const nlohmann::json& job_json) {
   if (job.reference) require_file(*job.reference, "reference");
   // Building the sampler once validates its whole spec before any rendering.
   make_sampler(job.sampler, "sampler", job.spp, job.seed);
+  // Adaptive sampling gives pixels partial sets: the first k < spp samples of a set. Every
+  // randomized sampler is unbiased on those except hammersley (render/partial_sets_test.cpp).
+  if (job.adaptive && job.sampler.value("type", "") == "hammersley")
+    throw InputError("sampler.type",
+                     "a sampler whose first samples in a pixel cover all of it, for adaptive sampling "
+                     "(hammersley's dimension 0 is (i + u) / spp: a pixel's first k samples lie in its "
+                     "first k / spp); got hammersley");
 
   job.canonical = canonical_json(job);
   job.hash = hash_of(job.canonical);

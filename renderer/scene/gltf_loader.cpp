@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <climits>
+#include <cstring>
 #include <cmath>
 #include <fstream>
 #include <iterator>
@@ -22,8 +23,11 @@
 
 #include "scene/gltf_accessors.h"
 #include "scene/gltf_materials.h"
+#include "scene/scene_folder.h"
 #include "scene/warning_tally.h"
 #include "util/input_error.h"
+#include "util/json_depth.h"
+#include "util/printable.h"
 
 namespace mcrt {
 namespace {
@@ -32,9 +36,12 @@ namespace {
 // memory; the heaviest shipped scene has about 1 M triangles.
 constexpr size_t kMaxTriangles = 50'000'000;
 constexpr size_t kMaxVertices = 150'000'000;
-// A coordinate beyond this is an exporter bug, not geometry: float products of such values
-// overflow in intersection tests.
-constexpr double kAbsurdCoordinate = 1e20;
+// The largest coordinate the renderer traces. Embree rejects (asserts on) a ray whose origin
+// exceeds FLT_LARGE = 1.844e18 in any coordinate, and hit points, offsets and bounding boxes
+// must stay below it too; float spacing at 1e15 is already 1.3e8, so nothing real lives beyond.
+// A node placed beyond it (a camera, a mesh) is refused; a vertex beyond it is an exporter bug
+// and its triangles are dropped and counted.
+constexpr double kMaxCoordinate = 1e15;
 
 // The renderer uses no textures, so images are never decoded (also keeps stb_image, compiled
 // into Debian's tinygltf, away from untrusted bytes). Counts what it skipped.
@@ -44,38 +51,71 @@ bool skip_image_decoding(tinygltf::Image*, const int, std::string*, std::string*
   return true;
 }
 
-tinygltf::Model parse_gltf(std::string_view bytes, const std::filesystem::path& base_dir,
-                           WarningTally& warnings) {
+// The JSON of a glTF file: the whole of a .gltf, the first chunk of a .glb (glTF 2.0 spec,
+// 4.4.3: a 12-byte header, then chunk length, chunk type, chunk data). A .glb whose first
+// chunk length does not fit is scanned whole: tinygltf refuses it anyway.
+std::string_view json_text(std::string_view bytes, bool binary) {
+  if (!binary || bytes.size() < 20) return bytes;
+  uint32_t length = 0;
+  std::memcpy(&length, bytes.data() + 12, sizeof length);
+  return length <= bytes.size() - 20 ? bytes.substr(20, length) : bytes.substr(12);
+}
+
+// tinygltf's error text, one short printable line: it quotes URIs and values whole. A line
+// keeps its own words and about kQuotedPrefixBytes of what it quotes.
+constexpr size_t kParserLineBytes = kQuotedPrefixBytes + 40;
+
+std::string short_parser_error(const std::string& error) {
+  std::istringstream lines(error);
+  std::string joined;
+  for (std::string line; std::getline(lines, line);) {
+    if (line.empty()) continue;
+    if (!joined.empty()) joined += "; ";
+    joined += printable_prefix(line, kParserLineBytes);
+  }
+  return joined.empty() ? "unreadable" : joined;
+}
+
+tinygltf::Model parse_gltf(std::string_view bytes, SceneFolder& folder, WarningTally& warnings) {
   if (bytes.size() > UINT_MAX) throw InputError("size", "at most 4 GiB");
   const auto size = static_cast<unsigned int>(bytes.size());
+  // Binary glTF starts with the magic "glTF" (glTF 2.0 spec, 4.4.2); anything else is JSON.
+  const bool binary = bytes.substr(0, 4) == "glTF";
+  require_nesting_at_most(json_text(bytes, binary), kMaxGltfNesting, "JSON");
   tinygltf::TinyGLTF parser;
   size_t skipped_images = 0;
   parser.SetImageLoader(&skip_image_decoding, &skipped_images);
+  parser.SetFsCallbacks(folder.callbacks());
   tinygltf::Model model;
   std::string error, warning;
   bool parsed = false;
   try {
-    // Binary glTF starts with the magic "glTF" (glTF 2.0 spec, 4.4.2); anything else is JSON.
-    if (bytes.substr(0, 4) == "glTF") {
+    if (binary) {
       parsed = parser.LoadBinaryFromMemory(&model, &error, &warning,
                                            reinterpret_cast<const unsigned char*>(bytes.data()),
-                                           size, base_dir.string());
+                                           size, folder.base_dir());
     } else {
       parsed = parser.LoadASCIIFromString(&model, &error, &warning, bytes.data(), size,
-                                          base_dir.string());
+                                          folder.base_dir());
     }
   } catch (const std::bad_alloc&) {
     throw;
   } catch (const std::exception& parse_failure) {  // tinygltf's JSON library may throw
     error = parse_failure.what();
   }
-  if (!parsed) {
-    while (!error.empty() && error.back() == '\n') error.pop_back();
-    throw InputError("not a valid glTF 2.0 file", error.empty() ? "unreadable" : error);
+  // A refused URI first: tinygltf only saw "not found" (or, for an image, a warning).
+  if (folder.refusal()) throw *folder.refusal();
+  if (!parsed) throw InputError("not a valid glTF 2.0 file", short_parser_error(error));
+  for (size_t i = 0; i < model.buffers.size(); ++i) {
+    const std::string& uri = model.buffers[i].uri;
+    if (uri.substr(0, 5) == "data:" && !is_buffer_data_uri(uri)) {
+      throw InputError("buffers[" + std::to_string(i) + "].uri " + quoted_prefix(uri),
+                       "expected data:application/octet-stream;base64,… or data:application/gltf-buffer;base64,…");
+    }
   }
   std::istringstream lines(warning);
   for (std::string line; std::getline(lines, line);) {
-    if (!line.empty()) warnings.add("tinygltf warning: " + line);
+    if (!line.empty()) warnings.add("tinygltf warning: " + printable_prefix(line, kParserLineBytes));
   }
   warnings.add("images not decoded", skipped_images);
   return model;
@@ -88,6 +128,18 @@ bool is_finite(const glm::dmat4& m) {
     }
   }
   return true;
+}
+
+bool is_traceable(const glm::dvec3& p) {
+  return std::abs(p.x) <= kMaxCoordinate && std::abs(p.y) <= kMaxCoordinate && std::abs(p.z) <= kMaxCoordinate;
+}
+
+void require_traceable_position(const glm::dvec3& p, const std::string& key) {
+  if (is_traceable(p)) return;
+  std::ostringstream got;
+  got << "placed at (" << p.x << ", " << p.y << ", " << p.z << "); expected every coordinate within ±"
+      << kMaxCoordinate << ", the largest the renderer traces";
+  throw InputError(key, got.str());
 }
 
 // The node's local transform: `matrix` (column-major) or T * R * S (glTF 2.0 spec, 3.5.3).
@@ -168,7 +220,7 @@ class SceneBuilder {
     warnings_.add("triangles dropped: degenerate (zero area)", degenerate_triangles_);
     warnings_.add("of them emissive, their light lost: too small for float at their coordinates",
                   degenerate_emitters_);
-    warnings_.add("triangles dropped: non-finite or absurd (|x| > 1e20) vertex",
+    warnings_.add("triangles dropped: non-finite or absurd (|x| > 1e15) vertex",
                   non_finite_triangles_);
     warnings_.add("textures ignored", model_.textures.size());
     warnings_.add("skins ignored", model_.skins.size());
@@ -226,6 +278,7 @@ class SceneBuilder {
       const tinygltf::Node& node = model_.nodes[next.node];
       const glm::dmat4 world_from_node = next.world_from_parent * local_transform(node, key);
       if (!is_finite(world_from_node)) throw InputError(key, "a finite transform");
+      require_traceable_position(glm::dvec3(world_from_node[3]), key);
       if (node.mesh >= 0) add_mesh_instance(node.mesh, world_from_node);
       if (node.camera >= 0) add_camera(node.camera, world_from_node);
       count_unsupported_extensions(node.extensions);
@@ -291,9 +344,7 @@ class SceneBuilder {
     std::vector<char> usable(positions.size());
     for (size_t i = 0; i < positions.size(); ++i) {
       const glm::dvec3 world = glm::dvec3(world_from_object * glm::dvec4(positions[i], 1.0));
-      usable[i] = std::isfinite(world.x) && std::isfinite(world.y) && std::isfinite(world.z) &&
-                  std::abs(world.x) <= kAbsurdCoordinate && std::abs(world.y) <= kAbsurdCoordinate &&
-                  std::abs(world.z) <= kAbsurdCoordinate;
+      usable[i] = is_traceable(world);
       scene_.positions.emplace_back(world);
     }
     for (glm::uvec3 triangle : assemble_triangles(sequence, mode)) {
@@ -393,8 +444,11 @@ SceneData load_from_bytes(std::string_view bytes, const std::filesystem::path& b
                           const std::string& source_name) {
   try {
     WarningTally warnings;
-    const tinygltf::Model model = parse_gltf(bytes, base_dir, warnings);
-    return SceneBuilder(model, warnings).build();
+    SceneFolder folder(base_dir);
+    const tinygltf::Model model = parse_gltf(bytes, folder, warnings);
+    SceneData scene = SceneBuilder(model, warnings).build();
+    scene.files_read = folder.files_read();
+    return scene;
   } catch (const InputError& error) {
     throw InputError(source_name, error.what());
   }
