@@ -8,6 +8,7 @@ import math
 import os
 import shutil
 import signal
+import sqlite3
 import struct
 import subprocess
 import time
@@ -18,7 +19,7 @@ import pytest
 from conftest import SCENES, Mcrt, tiny_study
 from mcrt.memory_estimate import FILM_BYTES_PER_PIXEL
 from mcrt.scene_bundle import SceneBundle
-from mcrt.store import Store
+from mcrt.store import MIGRATIONS, Store
 from mcrt.worker import RenderTask, run_render_task
 
 ENDLESS_QUERY = "WITH RECURSIVE c(x) AS (SELECT 1 UNION ALL SELECT x + 1 FROM c) "
@@ -204,11 +205,6 @@ def test_a_lost_render_is_rendered_again(mcrt, damage):
 def test_a_moved_results_folder_renders_nothing_again(mcrt, tmp_path):
     config = mcrt.write_config(tiny_study(axes={"spp": [1]}, seeds=[0]))
     _run_quiet(mcrt, config)
-    # Rows as the runner wrote them before image paths were relative (schema version 2).
-    root = str(mcrt.db.parent.resolve())
-    mcrt.rows("UPDATE results SET image_path = ? || '/' || image_path", (root,))
-    mcrt.rows("UPDATE reference_images SET path = ? || '/' || path", (root,))
-    mcrt.rows("UPDATE schema_version SET version = 2")
     attempts = mcrt.scalar("SELECT SUM(attempts) FROM jobs")
     moved = Mcrt(tmp_path, mcrt.renderer)
     moved.db = tmp_path / "moved" / "mcrt.sqlite"
@@ -217,6 +213,30 @@ def test_a_moved_results_folder_renders_nothing_again(mcrt, tmp_path):
     assert "rendering it again" not in again.stderr
     assert moved.scalar("SELECT SUM(attempts) FROM jobs") == attempts
     assert not moved.scalar("SELECT COUNT(*) FROM results WHERE image_path LIKE '/%'")
+
+
+def test_schema_2_absolute_image_paths_become_relative(tmp_path):
+    # A database as the runner wrote it before image paths were relative (schema version 2),
+    # built from the first two migrations, then opened by today's store.
+    path, root = tmp_path / "mcrt.sqlite", "/old/results"
+    with sqlite3.connect(path) as db:
+        db.execute("CREATE TABLE schema_version (version INTEGER NOT NULL)")
+        db.execute("INSERT INTO schema_version VALUES (2)")
+        for script in MIGRATIONS[:2]:
+            db.executescript(script)
+        for table, values in (("jobs", {"kind": "study", "identity": "j"}),
+                              ("results", {"job_id": 1, "image_path": f"{root}/renders/ab/j.exr"}),
+                              ("reference_images", {"path": f"{root}/refs/r.exr"})):
+            columns = {c[1]: c for c in db.execute(f"PRAGMA table_info({table})")}
+            row = {name: values.get(name, "x" if column[2] == "TEXT" else 1)
+                   for name, column in columns.items() if column[3] and column[4] is None and not column[5]}
+            row.update(values)
+            db.execute(f"INSERT INTO {table} ({', '.join(row)}) VALUES "
+                       f"({', '.join('?' * len(row))})", list(row.values()))
+    store = Store(path)
+    assert [r["image_path"] for r in store.query("SELECT image_path FROM results")] \
+        == ["renders/ab/j.exr"]
+    assert [r["path"] for r in store.query("SELECT path FROM reference_images")] == ["refs/r.exr"]
 
 
 # ---- 7: a deep config ------------------------------------------------------------------------
