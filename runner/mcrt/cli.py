@@ -22,6 +22,7 @@ from .paths import (
     renderer_version,
     report_files_unwritable,
 )
+from .suites import suite_plan_errors
 
 EXIT_BAD_INPUT = 2
 EXIT_INTERRUPTED = 130   # 128 + SIGINT, as a shell reports Ctrl-C
@@ -48,6 +49,9 @@ def _load_plan(args):
     for warning in check.warnings:   # the scene's: what the renderer ignored or repaired
         print(f"warning: base_job.scene: {warning}", file=sys.stderr)
     errors += check.errors
+    if not isinstance(study, IntegrationStudy):
+        errors += suite_plan_errors(study.raw, [(planned.job, planned.variant, planned.algorithm)
+                                                for planned, _, _ in plan.jobs])
     if errors:
         _fail(args.config, errors)
     from .memory_estimate import memory_warnings

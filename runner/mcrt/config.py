@@ -21,8 +21,8 @@ from .scene_bundle import SceneBundle, load_scene_bundle
 
 # expectations, slope_range and reading are the verdict's (runner/mcrt/verdict.py, docs/studies.md).
 STUDY_KEYS = {"name", "claim", "base_job", "axes", "variants", "seeds", "reference", "algorithm",
-              "expectations", "slope_range", "reading", "allow_unlit"}
-REFERENCE_KEYS = {"spp", "sampler", "chunks", "seed_base"}
+              "expectations", "slope_range", "reading", "allow_unlit", "baseline"}
+REFERENCE_KEYS = {"spp", "sampler", "chunks", "seed_base", "scene"}
 # Job keys the runner sets on every job itself; a config may not set them.
 RUNNER_OWNED = {"threads": "set by the runner (one thread per job)",
                 "output": "set by the runner (renders are kept under the results folder)",
@@ -51,7 +51,7 @@ EXPECTATION_TYPES = {"slope": {"algorithm", "within"},
                      "equal_time": {"algorithm", "is", "than"},
                      "best": {"metric", "algorithm"},
                      "unbiased": {"algorithms", "within_se"}}
-EXPECTATION_OPTIONAL = {"why", "spp", "among"}
+EXPECTATION_OPTIONAL = {"why", "spp", "among", "scene"}   # scene: one scene of a suite
 EXPECTATION_OPTIONAL_BY_TYPE = {"slope": {"metric"}, "equal_time": {"metric"},
                                 "unbiased": {"max_bias_percent", "power"}}
 
@@ -148,8 +148,11 @@ class ReferenceRecipe:
     sampler: dict
     chunks: int
     seed_base: int
+    scene: str | None = None   # absolute path of the scene it renders, when not the job's
 
     def as_json(self) -> dict:
+        """The recipe as identities and the store see it; `scene` is not in it: the reference's
+        identity holds that scene's content digest instead (references.plan_reference)."""
         return {"spp": self.spp, "sampler": self.sampler, "chunks": self.chunks,
                 "seed_base": self.seed_base}
 
@@ -165,8 +168,16 @@ class Study:
     seeds: list[int]
     reference: ReferenceRecipe
     algorithm_keys: list[str]
-    scene: SceneBundle
+    scenes: dict[str, SceneBundle]   # absolute path -> bundle: every job's and reference's scene
     raw: dict = field(repr=False)
+
+    @property
+    def scene(self) -> SceneBundle:
+        """The first scene (the only one unless `scene` is an axis)."""
+        return next(iter(self.scenes.values()))
+
+    def scene_of(self, job: dict) -> SceneBundle:
+        return self.scenes[job["scene"]]
 
 
 def _is_int(value) -> bool:
@@ -258,7 +269,8 @@ def _check_variants(variants, axes: dict, errors: list[str]) -> list[dict]:
         fragment = {k: v for k, v in variant.items() if k != "name"}
         _check_job_fragment(where, fragment, errors)
         if "scene" in fragment:
-            errors.append(f"{where}.scene: one scene per study; write one config per scene")
+            errors.append(f"{where}.scene: a variant keeps the study's scenes (make scene an "
+                          f"axis to run on several)")
         for path in _fragment_paths(fragment):
             for axis in axes:
                 if path == axis or path.startswith(axis + ".") or axis.startswith(path + "."):
@@ -287,7 +299,8 @@ def _check_seeds(seeds, seed_base: int, errors: list[str]) -> list[int]:
     return seeds
 
 
-def _check_reference(reference, errors: list[str]) -> ReferenceRecipe | None:
+def _check_reference(reference, config_path: Path, scenes: dict, errors: list[str]
+                     ) -> ReferenceRecipe | None:
     if not isinstance(reference, dict):
         errors.append(f"reference: expected an object {{spp, sampler, chunks}}, got "
                       f"{_describe(reference)}")
@@ -309,11 +322,33 @@ def _check_reference(reference, errors: list[str]) -> ReferenceRecipe | None:
     if not (_is_int(seed_base) and seed_base >= 1):
         errors.append(f"reference.seed_base: expected an integer >= 1, got {_describe(seed_base)}")
         seed_base = DEFAULT_SEED_BASE
-    return ReferenceRecipe(spp, sampler, chunks, seed_base)
+    scene = reference.get("scene")
+    if scene is not None:
+        bundles = check_scenes([("reference.scene", scene)], config_path, errors)
+        scenes.update(bundles)
+        scene = next(iter(bundles), None)
+    return ReferenceRecipe(spp, sampler, chunks, seed_base, scene)
+
+
+def _baseline_errors(baseline, algorithm_keys: list[str], suite: bool) -> list[str]:
+    """A config's `baseline`: {algorithm key: value}, e.g. {"sampler": {"type": "independent"}}
+    or {"variant": "adaptive"}; the keys are the study's algorithm keys. Whether it picks out
+    exactly one algorithm is checked against the planned jobs (suites.baseline_job_errors)."""
+    if baseline is None:
+        return ['baseline: required when scene is an axis: the algorithm every scene\'s errors '
+                'are divided by, such as {"sampler": {"type": "independent"}}'] if suite else []
+    if not (isinstance(baseline, dict) and baseline):
+        return [f"baseline: expected an object of algorithm key -> value, such as "
+                f'{{"sampler": {{"type": "independent"}}}}, got {baseline!r}']
+    return [f"baseline.{key}: not an algorithm key of this study (one of "
+            f"{', '.join(algorithm_keys) or 'none'})" for key in baseline
+            if key not in algorithm_keys]
 
 
 def _check_algorithm(algorithm, axes: dict, variants: list, errors: list[str]) -> list[str]:
-    varying = [path for path in axes if path != "spp"] + (["variant"] if variants else [])
+    # The scene is what a suite ranks algorithms across, never part of one.
+    varying = [path for path in axes if path not in ("spp", "scene")] + (
+        ["variant"] if variants else [])
     if algorithm is None:
         return varying
     if not (isinstance(algorithm, list) and all(isinstance(k, str) for k in algorithm)):
@@ -322,8 +357,31 @@ def _check_algorithm(algorithm, axes: dict, variants: list, errors: list[str]) -
     for index, key in enumerate(algorithm):
         if key not in varying:
             errors.append(f"algorithm[{index}]: {quote(key)} is not a varying key (one of "
-                          f"{', '.join(varying) or 'none'}; spp and seed never are)")
+                          f"{', '.join(varying) or 'none'}; spp, seed and scene never are)")
     return algorithm
+
+
+def check_scenes(entries: list[tuple[str, object]], config_path: Path, errors: list[str]
+                 ) -> dict[str, SceneBundle]:
+    """(config key path, scene value) pairs -> {absolute path: bundle}. Reports name scenes by
+    their file stem, so two scenes of a study may not share one."""
+    bundles, stems = {}, {}
+    for where, value in entries:
+        if not isinstance(value, str):
+            errors.append(f"{where}: expected the path of a .gltf/.glb file, got "
+                          f"{_describe(value)}")
+            continue
+        path = resolve_scene(config_path, value).resolve()
+        if path.stem in stems:
+            errors.append(f"{where}: its file stem {path.stem!r}, the scene's label in reports, "
+                          f"is also {stems[path.stem]}'s")
+            continue
+        try:
+            bundles[str(path)] = load_scene_bundle(path)
+            stems[path.stem] = where
+        except ValueError as error:
+            errors.append(f"{where}: {error}")
+    return bundles
 
 
 def resolve_scene(config_path: Path, scene: str) -> Path:
@@ -354,32 +412,25 @@ def parse_study(raw, config_path: Path) -> Study:
     _check_common(raw, STUDY_KEYS, errors)
     name, claim = raw.get("name"), raw.get("claim")
     base_job = raw.get("base_job")
-    scene = None
     if not isinstance(base_job, dict):
         errors.append(f"base_job: expected an object of job keys (docs/job.md), got "
                       f"{_describe(base_job)}")
         base_job = {}
     else:
         _check_job_fragment("base_job", base_job, errors)
-        if not isinstance(base_job.get("scene"), str):
-            errors.append(f"base_job.scene: expected the path of a .gltf/.glb file, got "
-                          f"{_describe(base_job.get('scene'))}")
-        else:
-            try:
-                scene = load_scene_bundle(resolve_scene(config_path, base_job["scene"]))
-            except ValueError as error:
-                errors.append(f"base_job.scene: {error}")
     axes = _check_axes(raw.get("axes"), errors)
-    if "scene" in axes:
-        errors.append("axes.scene: one scene per study (a reference is per scene); write one "
-                      "config per scene")
+    scenes = _check_study_scenes(base_job, axes, config_path, errors)
     variants = _check_variants(raw.get("variants"), axes, errors)
-    reference = _check_reference(raw.get("reference"), errors)
+    reference = _check_reference(raw.get("reference"), config_path, scenes, errors)
+    if reference and reference.scene and "scene" in axes:
+        errors.append("reference.scene: one reference scene cannot stand for every scene of "
+                      "axes.scene; drop one of them")
     seed_base = reference.seed_base if reference else DEFAULT_SEED_BASE
     seeds = _check_seeds(raw.get("seeds"), seed_base, errors)
     algorithm_keys = _check_algorithm(raw.get("algorithm"), axes, variants, errors)
     if not isinstance(raw.get("allow_unlit", False), bool):
         errors.append(f"allow_unlit: expected true or false, got {_describe(raw['allow_unlit'])}")
+    errors += _baseline_errors(raw.get("baseline"), algorithm_keys, "scene" in axes)
     if "spp" not in axes and "spp" not in base_job and not (
             variants and all(isinstance(v, dict) and "spp" in v for v in variants)):
         errors.append("base_job.spp: set spp in base_job, axes or every variant (the report is "
@@ -387,7 +438,22 @@ def parse_study(raw, config_path: Path) -> Study:
     if errors:
         raise ConfigError(errors)
     return Study(name, claim, config_path, base_job, axes, variants, seeds, reference,
-                 algorithm_keys, scene, raw)
+                 algorithm_keys, scenes, raw)
+
+
+def _check_study_scenes(base_job: dict, axes: dict, config_path: Path, errors: list[str]
+                        ) -> dict[str, SceneBundle]:
+    """The jobs' scenes: base_job.scene, or the values of axes.scene (a suite), not both."""
+    if "scene" in axes:
+        if "scene" in base_job:
+            errors.append("base_job.scene: also swept by axes.scene; set the scene in one place")
+        return check_scenes([(f"axes.scene[{index}]", value)
+                             for index, value in enumerate(axes["scene"])], config_path, errors)
+    if not isinstance(base_job.get("scene"), str):
+        errors.append(f"base_job.scene: expected the path of a .gltf/.glb file, got "
+                      f"{_describe(base_job.get('scene'))}")
+        return {}
+    return check_scenes([("base_job.scene", base_job["scene"])], config_path, errors)
 
 
 INTEGRATE_KIND = "integrate"

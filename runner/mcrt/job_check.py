@@ -121,7 +121,8 @@ def check_jobs_with_renderer(plan: PlannedStudy, renderer: str, workers: int) ->
         return JobCheck(_integration_errors(plan.study, renderer), [])
     probes = list(_probe_jobs(plan))
     with concurrent.futures.ThreadPoolExecutor(max_workers=workers) as pool:
-        found = list(pool.map(lambda probe: _probe(*probe, plan.study.scene, renderer), probes))
+        found = list(pool.map(lambda probe: _probe(*probe, plan.study.scene_of(probe[0]),
+                                                      renderer), probes))
     errors = list(dict.fromkeys(error for errors, _ in found for error in errors))
     warnings = list(dict.fromkeys(warning for _, warnings in found for warning in warnings))
     return JobCheck(errors + _unlit_errors(plan, warnings), warnings)

@@ -77,11 +77,9 @@ def _label(study: Study, job: dict, defaults: dict, variant: str | None) -> str:
 def _composed_jobs(study: Study):
     """(job without seed, variant name, provenance) for every variant x axis choice."""
     axis_paths = list(study.axes)
-    scene = str(resolve_scene(study.path, study.base_job["scene"]).resolve())
     for variant_index, variant in enumerate(study.variants or [None]):
         fragment = {k: v for k, v in (variant or {}).items() if k != "name"}
         base = deep_merge(study.base_job, fragment)
-        base["scene"] = scene
         base_provenance = {path: f"variants[{variant_index}].{path}" for path in flatten(fragment)}
         for choice in itertools.product(*(enumerate(study.axes[p]) for p in axis_paths)):
             job = copy.deepcopy(base)
@@ -89,6 +87,7 @@ def _composed_jobs(study: Study):
             for path, (index, value) in zip(axis_paths, choice, strict=True):
                 set_path(job, path, copy.deepcopy(value))
                 provenance[path] = f"axes.{path}[{index}]"
+            job["scene"] = str(resolve_scene(study.path, job["scene"]).resolve())
             yield job, variant and variant["name"], provenance
 
 

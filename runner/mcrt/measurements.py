@@ -13,6 +13,7 @@ import re
 import statistics
 from collections import defaultdict
 from dataclasses import dataclass, field
+from pathlib import Path
 
 import numpy as np
 from scipy import stats
@@ -57,6 +58,7 @@ class SeedResult:
     render_s: float         # one job's time (renderer's render_s; per estimate for integrals)
     mean_error: float = math.nan     # render − reference, mean over pixels and channels
     reference: Reference | None = None
+    scene: str = ""         # the scene's file stem (suites.scene_label)
 
 
 @dataclass
@@ -284,12 +286,17 @@ def label_keys(label: str) -> list[str]:
     return re.findall(r"(?:^| )([\w.\[\]-]+)=", label)
 
 
+def scene_label(job: dict) -> str:
+    """A scene's name in reports: its file's stem (config.check_scenes keeps them distinct)."""
+    return Path(job["scene"]).stem
+
+
 def _axis_values(keys: list[str], job: dict, variant: str | None) -> dict[str, str]:
     """The values of the label's keys, read from the stored job as jobs.algorithm_label does."""
     from .jobs import describe_value  # here: jobs imports config, which imports this module
 
-    return {key: (variant or "") if key == "variant" else
-            describe_value(get_path(job, key, "default")) for key in keys}
+    return {key: (variant or "") if key == "variant" else scene_label(job) if key == "scene"
+            else describe_value(get_path(job, key, "default")) for key in keys}
 
 
 def _references(rows) -> dict[str, Reference]:
@@ -323,25 +330,40 @@ def _noise_warnings(results: list[SeedResult]) -> list[str]:
     return warnings
 
 
-def _seed_result(row, keys: list[str], reference: Reference) -> SeedResult:
+def _seed_result(row, algorithm: str, keys: list[str], reference: Reference) -> SeedResult:
     metrics = {name: row[name] for name in METRICS
                if name in row.keys() and row[name] is not None}
     if row["corrected_mse"] is not None:
         metrics["corrected_rmse"] = math.sqrt(max(row["corrected_mse"], 0.0))
     mean_error = row["mean_error"]
-    return SeedResult(row["algorithm"], _axis_values(keys, json.loads(row["job_json"]),
-                                                      row["variant"]),
+    job = json.loads(row["job_json"])
+    return SeedResult(algorithm, _axis_values(keys, job, row["variant"]),
                       row["spp"], row["seed"], metrics, row["render_s"],
-                      math.nan if mean_error is None else mean_error, reference)
+                      math.nan if mean_error is None else mean_error, reference, scene_label(job))
 
 
-def study_measurements(store: Store, study: str) -> Measurements:
-    """A render study's measurements from the store's rows of its finished jobs."""
+def study_scenes(store: Store, study: str) -> list[str]:
+    """The scenes of a study's finished jobs, by file stem."""
+    return sorted({scene_label(json.loads(row["job_json"]))
+                   for row in store.study_result_rows(study)})
+
+
+def study_measurements(store: Store, study: str, scene: str | None = None) -> Measurements:
+    """A render study's measurements from the store's rows of its finished jobs: of one scene,
+    or of all; a suite's whole-study view labels each algorithm with its scene too
+    ("scene=cornell-box sampler=..."), so no two scenes' results are averaged together."""
     config = store.study_config(study)
     rows = [row for row in store.study_result_rows(study) if row["rmse"] is not None]
-    keys = label_keys(rows[0]["algorithm"]) if rows else []
+    scenes = {scene_label(json.loads(row["job_json"])) for row in rows}
+    if scene is not None:
+        rows = [row for row in rows if scene_label(json.loads(row["job_json"])) == scene]
+    qualified = scene is None and len(scenes) > 1
+    labels = [(f"scene={scene_label(json.loads(row['job_json']))} " if qualified else "")
+              + row["algorithm"] for row in rows]
+    keys = label_keys(labels[0]) if rows else []
     references = _references(rows)
-    results = [_seed_result(row, keys, references[row["reference_path"]]) for row in rows]
+    results = [_seed_result(row, label, keys, references[row["reference_path"]])
+               for row, label in zip(rows, labels, strict=True)]
     slope_range = config.get("slope_range")
     measurements = aggregate(study, config["claim"], results, ranking_metric(config),
                              tuple(slope_range) if slope_range else None, keys)

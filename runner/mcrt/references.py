@@ -52,7 +52,11 @@ class ReferencePlan:
 
 def plan_reference(job: dict, scene_digest: str, recipe: ReferenceRecipe,
                    renderer_version: str) -> ReferencePlan:
+    """`scene_digest` is the digest of the scene the reference renders: the job's own, or the
+    recipe's `scene` (a transformed scene measured against the untransformed one)."""
     image_key = converged_image_key(job)
+    if recipe.scene:
+        image_key["scene"] = recipe.scene
     identity = digest({"image": dict(image_key, scene=f"sha256:{scene_digest}"),
                        "recipe": recipe.as_json(), "renderer_version": renderer_version})
     return ReferencePlan(identity, image_key, recipe)

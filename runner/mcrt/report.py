@@ -8,8 +8,9 @@ import json
 import math
 from dataclasses import asdict, dataclass, field
 
-from .measurements import Measurements, common_times, study_measurements
+from .measurements import Measurements, common_times, study_measurements, study_scenes
 from .store import Store
+from .suites import SuiteRow, baseline_algorithms, suite_ranking
 from .verdict import DEFAULT_POWER, Outcome, check_bias, evaluate, study_verdict
 
 # The bias table without an `unbiased` expectation to take them from (4 sigma, 80 % power).
@@ -38,6 +39,10 @@ class Report:
     expectations: list[dict] = field(default_factory=list)
     outcomes: list[Outcome] = field(default_factory=list)
     verdict: str | None = None   # None: the config has no expectations
+    # A scene suite: each scene's own report, and the ranking over scenes against the baseline.
+    scenes: dict[str, "Report"] = field(default_factory=dict)
+    baseline: str | None = None
+    ranking: list[SuiteRow] = field(default_factory=list)
 
     @property
     def study(self) -> str:
@@ -53,7 +58,35 @@ def judged(measurements: Measurements, expectations: list[dict] | None) -> Repor
 
 
 def build_report(store: Store, study: str) -> Report:
-    return judged(study_measurements(store, study), store.study_config(study).get("expectations"))
+    config = store.study_config(study)
+    scenes = study_scenes(store, study)
+    if len(scenes) < 2:
+        return judged(study_measurements(store, study), config.get("expectations"))
+    return _suite_report(store, study, config, scenes)
+
+
+def _suite_report(store: Store, study: str, config: dict, scenes: list[str]) -> Report:
+    """Each expectation is judged on each scene (or on the one its `scene` names); the study's
+    verdict is over all those outcomes."""
+    expectations = config.get("expectations") or []
+    per_scene, outcomes = {}, []
+    for scene in scenes:
+        chosen = [(index, e) for index, e in enumerate(expectations)
+                  if e.get("scene", scene) == scene]
+        sub = judged(study_measurements(store, study, scene), [e for _, e in chosen])
+        for outcome, (index, _) in zip(sub.outcomes, chosen, strict=True):
+            outcome.index = index
+            outcome.why = f"{scene}: {outcome.why or outcome.kind}"
+        per_scene[scene] = sub
+        outcomes += sub.outcomes
+    rows = store.study_result_rows(study)
+    found = baseline_algorithms(config["baseline"], [
+        (json.loads(row["job_json"]), row["variant"], row["algorithm"]) for row in rows])
+    baseline = found[0] if len(found) == 1 else None
+    ranking = suite_ranking({s: r.measurements for s, r in per_scene.items()}, baseline) \
+        if baseline else []
+    return Report(study_measurements(store, study), expectations, outcomes,
+                  study_verdict(outcomes) if outcomes else None, per_scene, baseline, ranking)
 
 
 def comparison_table(m: Measurements, axes: bool = False) -> Table:
@@ -150,6 +183,43 @@ def bias_table(report: Report) -> Table | None:
                  "in % of the reference's mean.", columns, rows)
 
 
+def suite_table(report: Report) -> Table | None:
+    """Per algorithm and spp: its MSE over the baseline's on each scene, and their geometric
+    mean over scenes."""
+    if not report.ranking:
+        return None
+    scenes = list(report.scenes)
+    metric = report.measurements.metric
+    columns = ([Column("algorithm", "algorithm"), Column("spp", "spp")]
+               + [Column(scene, f"ratio_{scene}") for scene in scenes]
+               + [Column("geometric mean", "geometric_mean")])
+    rows = [[row.algorithm, row.spp, *(row.ratios[s] for s in scenes), row.geometric_mean]
+            for row in report.ranking]
+    return Table("suite", "Over all scenes",
+                 f"Each algorithm's mean over seeds of {metric}² divided by the baseline's "
+                 f"({report.baseline}) at the same spp, per scene, and the geometric mean of "
+                 "those ratios over the scenes; below 1 beats the baseline. Best first per spp.",
+                 columns, rows)
+
+
+def _for_scene(table: Table, scene: str) -> Table:
+    return Table(f"{scene}/{table.id}", f"Scene `{scene}`: {table.title}", table.note,
+                 table.columns, table.rows)
+
+
+def measured_tables(report: Report, with_equal_time: bool = True) -> list[Table]:
+    """The tables of the numbers (no expectations): comparison, slopes, equal time, bias; for a
+    suite, the ranking over scenes, then each scene's tables under its name."""
+    if report.scenes:
+        return [t for t in [suite_table(report)] if t] + [
+            _for_scene(t, scene) for scene, sub in report.scenes.items()
+            for t in measured_tables(sub, with_equal_time)]
+    m = report.measurements
+    tables = [comparison_table(m), slope_table(m),
+              equal_time_table(m) if with_equal_time else None, bias_table(report)]
+    return [t for t in tables if t is not None]
+
+
 def expectation_table(report: Report) -> Table:
     columns = [Column("#", "index"), Column("expectation", "expectation"),
                Column("grade", "grade"), Column("the numbers", "detail")]
@@ -173,10 +243,8 @@ def per_seed_table(m: Measurements) -> Table:
 
 def report_tables(report: Report) -> list[Table]:
     """The report's tables in reading order (the verdict's first, when there is one)."""
-    m = report.measurements
     tables = [expectation_table(report)] if report.outcomes else []
-    tables += [comparison_table(m), slope_table(m)]
-    return tables + [t for t in (equal_time_table(m), bias_table(report)) if t is not None]
+    return tables + measured_tables(report)
 
 
 def shown(value, digits: int | None) -> str:
@@ -245,8 +313,9 @@ def format_csv(report: Report, per_seed: bool = False) -> str:
     if per_seed:
         tables = [per_seed_table(m)]
     else:
-        tables = [t for t in (comparison_table(m, axes=True), slope_table(m),
-                              equal_time_table(m), bias_table(report)) if t]
+        # A suite's rows carry their scene (a column and a part of each label).
+        tables = [t for t in (comparison_table(m, axes=True), suite_table(report),
+                              slope_table(m), equal_time_table(m), bias_table(report)) if t]
         tables += [expectation_table(report)] if report.outcomes else []
     for index, table in enumerate(tables):
         if index:
@@ -286,7 +355,7 @@ def format_json(report: Report, per_seed: bool = False) -> str:
     else:
         document["rows"] = _records(comparison_table(m, axes=True))
         document["slopes"] = [asdict(slope) for _, slope in sorted(m.slopes.items())]
-        for table in (equal_time_table(m), bias_table(report)):
+        for table in (suite_table(report), equal_time_table(m), bias_table(report)):
             if table:
                 document[table.id.replace("-", "_")] = _records(table)
     return json.dumps(_finite(document), indent=2) + "\n"

@@ -7,7 +7,7 @@ from pathlib import Path
 from .config import INTEGRATE_KIND, IntegrationStudy, parse_integration_study
 from .integrate_study import integration_measurements
 from .measurements import Measurements, study_measurements
-from .report import judged
+from .report import build_report, judged
 from .store import Store
 
 
@@ -36,6 +36,8 @@ def _verdict(store: Store, name: str, config: dict) -> str:
     measurements = measurements_of(store, name, config)
     if not config.get("expectations") or not measurements.cells:
         return "—"
+    if config.get("kind") != INTEGRATE_KIND:   # a scene suite is judged scene by scene
+        return build_report(store, name).verdict or "—"
     return judged(measurements, config["expectations"]).verdict or "—"
 
 

@@ -15,14 +15,12 @@ from .canonical import file_checksum
 from .config import INTEGRATE_KIND
 from .report import (
     Report,
-    bias_table,
-    comparison_table,
-    equal_time_table,
+    build_report,
     expectation_table,
     job_notes,
     judged,
     markdown_section,
-    slope_table,
+    measured_tables,
 )
 from .store import Store
 from .studies import integration_study, measurements_of
@@ -65,15 +63,15 @@ def _verdict_section(report: Report, reading: str) -> list[str]:
 def _measured(store: Store, study_name: str, config: dict,
               folder: Path) -> tuple[Report, list[Path]]:
     """The study's report and its plots (one convergence plot per integrand for integrals)."""
-    measurements = measurements_of(store, study_name, config)
-    report = judged(measurements, config["expectations"])
     if config.get("kind") != INTEGRATE_KIND:
-        return report, plot.plot_study(store, measurements, folder)
+        report = build_report(store, study_name)
+        return report, plot.plot_study(store, report.measurements, folder)
     study = integration_study(study_name, config)
+    measurements = measurements_of(store, study_name, config)
     plots = [plot.plot_convergence(integrate_study.for_integrand(measurements, study, name),
                                    folder / f"{study_name}-{name}-rmse-vs-n.png", "N points")
              for name in dict.fromkeys(config["integrands"])]
-    return report, plots
+    return judged(measurements, config["expectations"]), plots
 
 
 def write_study_report(store: Store, study_name: str, folder: Path, renderer_version: str,
@@ -86,14 +84,13 @@ def write_study_report(store: Store, study_name: str, folder: Path, renderer_ver
         raise ValueError(f"study {study_name!r} has no expectations: a verdict needs at least one")
     report, plots = _measured(store, study_name, config, folder)
     m = report.measurements
-    tables = [comparison_table(m), slope_table(m), equal_time_table(m), bias_table(report)]
-    if config.get("kind") == INTEGRATE_KIND:
-        tables[2] = None   # times of single integrations are mostly process start-up
+    # Times of single integrations are mostly process start-up: no equal-time table for them.
+    tables = measured_tables(report, config.get("kind") != INTEGRATE_KIND)
     notes = job_notes(m)
     lines = [f"# Study `{study_name}`", "", f"**Claim.** {config['claim']}", "",
              f"**Verdict: {report.verdict}.**", "",
              *_verdict_section(report, config.get("reading", "")),
-             *[line for table in tables if table for line in markdown_section(table)],
+             *[line for table in tables for line in markdown_section(table)],
              notes[0], *[f"- {note}" for note in notes[1:]], "",
              "## Plots", "", *[f"![{path.stem}]({path.name})" for path in plots], "",
              "## Reproduce", "", "```", command, "```", "",

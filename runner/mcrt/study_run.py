@@ -17,7 +17,7 @@ from tqdm import tqdm
 
 from . import exr
 from .canonical import file_checksum
-from .config import IntegrationStudy, ReferenceRecipe, Study, resolve_scene
+from .config import IntegrationStudy, ReferenceRecipe, Study
 from .executors import Executor
 from .integrate_study import IntegrationTask, expand_points, run_integration_task
 from .jobs import Canonicalizer, PlannedJob, expand_jobs, job_identity
@@ -51,13 +51,18 @@ class PlannedStudy:
 
     @property
     def scene_digest(self) -> str:
+        """The first scene's digest, whose stored timings estimate the plan's time."""
         return self.study.scene.digest if isinstance(self.study, Study) else ""
+
+    def scene_digest_of(self, job: dict) -> str:
+        """The digest of the job's scene; "" for an integration job, which has none."""
+        return self.study.scene_of(job).digest if isinstance(self.study, Study) else ""
 
 
 def _canonical_recipe(study: Study, canonicalize: Canonicalizer) -> ReferenceRecipe:
     """The reference recipe with its sampler canonical, so its spelling is no part of the
     reference's identity either."""
-    probe = {"scene": str(resolve_scene(study.path, study.base_job["scene"]).resolve()),
+    probe = {"scene": next(iter(study.scenes)),
              "sampler": study.reference.sampler}
     canonical = canonicalize([probe])[0]
     return replace(study.reference, sampler=canonical["sampler"]) if canonical else study.reference
@@ -67,12 +72,13 @@ def plan_study(study: Study | IntegrationStudy, renderer_version: str,
                canonicalize: Canonicalizer) -> PlannedStudy:
     if isinstance(study, IntegrationStudy):
         return _plan_integration(study, renderer_version)
-    scene_digest = study.scene.digest
     jobs, references, seen = [], {}, set()
     expanded = expand_jobs(study, canonicalize)
     recipe = _canonical_recipe(study, canonicalize)
     for planned in expanded:
-        reference = plan_reference(planned.job, scene_digest, recipe, renderer_version)
+        scene_digest = study.scene_of(planned.job).digest
+        reference_digest = study.scenes[recipe.scene].digest if recipe.scene else scene_digest
+        reference = plan_reference(planned.job, reference_digest, recipe, renderer_version)
         references.setdefault(reference.identity, reference)
         identity = job_identity(planned.job, scene_digest, renderer_version, reference.identity)
         if identity not in seen:
@@ -118,8 +124,8 @@ def stop_if_unwritable(store: Store, study_name: str):
 
 
 def _chunk_identity(plan: PlannedStudy, reference: ReferencePlan, chunk_index: int) -> str:
-    return job_identity(reference.chunk_job(chunk_index), plan.scene_digest,
-                        plan.renderer_version, None)
+    chunk = reference.chunk_job(chunk_index)
+    return job_identity(chunk, plan.scene_digest_of(chunk), plan.renderer_version, None)
 
 
 def write_plan(store: Store, plan: PlannedStudy) -> int:
@@ -130,7 +136,6 @@ def write_plan(store: Store, plan: PlannedStudy) -> int:
 
 def _write_plan(store: Store, plan: PlannedStudy) -> int:
     study = plan.study
-    scene_digest = plan.scene_digest
     study_id = store.upsert_study(study.name, study.claim, study.raw, str(study.path))
     with store.transaction() as db:
         for identity, reference in plan.references.items():
@@ -141,13 +146,15 @@ def _write_plan(store: Store, plan: PlannedStudy) -> int:
                 chunk = reference.chunk_job(chunk_index)
                 chunk_identity = _chunk_identity(plan, reference, chunk_index)
                 chunk_id = store.add_job(db, chunk_identity, "reference_chunk", chunk,
-                                         plan.renderer_version, scene_digest, chunk["spp"],
+                                         plan.renderer_version, plan.scene_digest_of(chunk),
+                                         chunk["spp"],
                                          _pixels_of(chunk))
                 store.add_reference_chunk(db, reference_id, chunk_index, chunk_id, chunk["spp"])
         links = []
         for planned, identity, reference in plan.jobs:
             job_id = store.add_job(db, identity, planned.kind, planned.job, plan.renderer_version,
-                                   scene_digest, planned.spp, _pixels_of(planned.job))
+                                   plan.scene_digest_of(planned.job), planned.spp,
+                                   _pixels_of(planned.job))
             plan.job_ids[identity] = job_id
             links.append((job_id, reference and plan.reference_ids[reference.identity],
                           planned.variant, planned.algorithm, planned.spp, planned.seed))
@@ -298,7 +305,7 @@ class StudyRunner:
 
     def _work(self, plan, job_id, job, reference_bytes, image_path: Path, reference_noise):
         runner_job = {key: value for key, value in job.items() if key != "scene"}
-        task = RenderTask(job_id, runner_job, plan.study.scene, reference_bytes,
+        task = RenderTask(job_id, runner_job, plan.study.scene_of(job), reference_bytes,
                           self.options.renderer, self.options.timeout_s, plan.renderer_version)
 
         def publish(outcome: RenderOutcome) -> None:

@@ -84,7 +84,7 @@ def test_variant_may_not_set_a_swept_key(write_config):
 def test_algorithm_must_name_a_varying_key(write_config):
     config = minimal_config(algorithm=["sampler"])
     assert errors_of(write_config(config)) == [
-        "algorithm[0]: 'sampler' is not a varying key (one of none; spp and seed never are)"]
+        "algorithm[0]: 'sampler' is not a varying key (one of none; spp, seed and scene never are)"]
 
 
 def test_not_json_reports_position(tmp_path):
