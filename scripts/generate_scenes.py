@@ -361,7 +361,7 @@ CORNELL_TALL_BLOCK = [
 ]
 
 
-def cornell_shell(scene, light_area_scale=1.0):
+def cornell_shell(scene, light_area_scale=1.0, camera_eye=CORNELL_CAMERA_EYE):
     """Floor, walls, the ceiling with a hole exactly where the light is, the light (emitting
     downward), and the camera. The light keeps its power when shrunk: radiance / area scale."""
     white = scene.material(lambertian("white", CORNELL_WHITE))
@@ -390,8 +390,8 @@ def cornell_shell(scene, light_area_scale=1.0):
         ceiling.add_rectangle_y(rx0, rx1, rz0, rz1, CORNELL_CEILING_Y, down)
     scene.mesh("light", light).add_rectangle_y(hx0, hx1, hz0, hz1, CORNELL_CEILING_Y, down)
 
-    target = add(CORNELL_CAMERA_EYE, (0.0, 0.0, 1.0))  # looking along +z, up +y
-    scene.cameras.append(Camera("camera", CORNELL_CAMERA_EYE, target, CORNELL_YFOV, znear=10.0))
+    target = add(camera_eye, (0.0, 0.0, 1.0))  # looking along +z, up +y
+    scene.cameras.append(Camera("camera", camera_eye, target, CORNELL_YFOV, znear=10.0))
     return white
 
 
@@ -402,9 +402,17 @@ def add_block(scene, name, faces, material):
         block.add_convex_polygon(corners, sub(centroid(corners), middle))
 
 
-def cornell_box(place_scale=1.0, place_offset=(0.0, 0.0, 0.0), light_area_scale=1.0):
+# Moved 500 units forward, into the box's open front: the light's far edge is 23.6 degrees above
+# the view axis (275.8 up, 632 ahead), the frame's top edge 19.65, so no camera ray, nor a pixel's
+# filter footprint (0.6 degrees at 64x64), reaches the light; the floor fills the frame's bottom
+# and the back of the ceiling its top.
+CORNELL_LIGHT_UNSEEN_EYE = (278.0, 273.0, -300.0)
+
+
+def cornell_box(place_scale=1.0, place_offset=(0.0, 0.0, 0.0), light_area_scale=1.0,
+                camera_eye=CORNELL_CAMERA_EYE):
     scene = Scene(place_scale=place_scale, place_offset=place_offset)
-    white = cornell_shell(scene, light_area_scale)
+    white = cornell_shell(scene, light_area_scale, camera_eye)
     add_block(scene, "short_block", CORNELL_SHORT_BLOCK, white)
     add_block(scene, "tall_block", CORNELL_TALL_BLOCK, white)
     return scene
@@ -649,6 +657,7 @@ def committed_scenes():
         "cornell-box-scale-1e4.gltf": lambda: cornell_box(place_scale=1e4),
         "cornell-box-offset-1e5.gltf": lambda: cornell_box(place_offset=(1e5, 1e5, 1e5)),
         "cornell-box-tiny-light.gltf": lambda: cornell_box(light_area_scale=1e-6),
+        "cornell-box-light-unseen.gltf": lambda: cornell_box(camera_eye=CORNELL_LIGHT_UNSEEN_EYE),
         "disk-light.gltf": disk_light,
         "multi-light.gltf": multi_light,
         "broken-geometry.gltf": broken_geometry,
