@@ -154,6 +154,7 @@ def command_studies(args):
 
 
 def command_run(args):
+    from .cost import measure_costs
     from .executors import make_executor
     from .report import FORMATS, build_report, format_verdict
     from .study_run import RunOptions, StudyRunner, write_plan
@@ -181,6 +182,11 @@ def command_run(args):
         return EXIT_INTERRUPTED
     finally:
         executor.close()
+    cost_failures = []
+    if not isinstance(plan.study, IntegrationStudy) and plan.study.cost:
+        cost_failures = measure_costs(store, plan, str(renderer), args.timeout)
+    for failure in cost_failures:
+        print(f"mcrt: {failure}", file=sys.stderr)
     counts = store.study_status_counts(plan.study.name)
     if isinstance(plan.study, IntegrationStudy):   # its tables and plots are `mcrt write-up`'s
         print(f"study {plan.study.name}: {counts.get('done', 0)} of {sum(counts.values())} "
@@ -191,7 +197,7 @@ def command_run(args):
         with report_files_unwritable(args.db, ResultsFolder(args.db).root):
             _write_run_outputs(args, store, report)
         print(format_verdict(report), end="")
-    return _print_failures(store, plan.study.name)
+    return _print_failures(store, plan.study.name) or (1 if cost_failures else 0)
 
 
 def _print_failures(store, study: str) -> int:

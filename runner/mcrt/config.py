@@ -11,6 +11,7 @@ rules live in one place.
 import fnmatch
 import json
 import math
+import os
 import re
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -21,8 +22,11 @@ from .scene_bundle import SceneBundle, load_scene_bundle
 
 # expectations, slope_range and reading are the verdict's (runner/mcrt/verdict.py, docs/studies.md).
 STUDY_KEYS = {"name", "claim", "base_job", "axes", "variants", "seeds", "reference", "algorithm",
-              "expectations", "slope_range", "reading", "allow_unlit", "baseline"}
+              "expectations", "slope_range", "reading", "allow_unlit", "baseline",
+              "cost"}
 REFERENCE_KEYS = {"spp", "sampler", "chunks", "seed_base", "scene"}
+COST_KEYS = {"spp", "repeats", "cpu"}
+DEFAULT_COST_REPEATS = 5
 # Job keys the runner sets on every job itself; a config may not set them.
 RUNNER_OWNED = {"threads": "set by the runner (one thread per job)",
                 "output": "set by the runner (renders are kept under the results folder)",
@@ -157,6 +161,14 @@ class ReferenceRecipe:
                 "seed_base": self.seed_base}
 
 
+@dataclass(frozen=True)
+class CostRecipe:
+    """How each algorithm's cost is timed (runner/mcrt/cost.py)."""
+    spp: int
+    repeats: int
+    cpu: int | None        # the CPU the timed renders are pinned to; None: the last allowed one
+
+
 @dataclass
 class Study:
     name: str
@@ -170,6 +182,7 @@ class Study:
     algorithm_keys: list[str]
     scenes: dict[str, SceneBundle]   # absolute path -> bundle: every job's and reference's scene
     raw: dict = field(repr=False)
+    cost: CostRecipe | None = None
 
     @property
     def scene(self) -> SceneBundle:
@@ -345,6 +358,26 @@ def _baseline_errors(baseline, algorithm_keys: list[str], suite: bool) -> list[s
             if key not in algorithm_keys]
 
 
+def _check_cost(cost, errors: list[str]) -> CostRecipe | None:
+    if cost is None:
+        return None
+    if not isinstance(cost, dict):
+        errors.append(f"cost: expected an object {{spp, repeats, cpu}}, got {_describe(cost)}")
+        return None
+    for key in sorted(set(cost) - COST_KEYS):
+        errors.append(f"cost.{key}: unknown key (expected one of {', '.join(sorted(COST_KEYS))})")
+    spp, repeats, cpu = cost.get("spp"), cost.get("repeats", DEFAULT_COST_REPEATS), cost.get("cpu")
+    _check_spp("cost.spp", spp, errors)
+    # Three at least: a median of two is their mean, as sensitive to one slow render as any.
+    if not (_is_int(repeats) and 3 <= repeats <= 1000):
+        errors.append(f"cost.repeats: expected an integer in 3..1000, got {_describe(repeats)}")
+    allowed = sorted(os.sched_getaffinity(0))
+    if cpu is not None and not (_is_int(cpu) and cpu in allowed):
+        errors.append(f"cost.cpu: expected one of the CPUs this process may run on "
+                      f"({', '.join(map(str, allowed))}), got {_describe(cpu)}")
+    return CostRecipe(spp, repeats, cpu)
+
+
 def _check_algorithm(algorithm, axes: dict, variants: list, errors: list[str]) -> list[str]:
     # The scene is what a suite ranks algorithms across, never part of one.
     varying = [path for path in axes if path not in ("spp", "scene")] + (
@@ -431,6 +464,7 @@ def parse_study(raw, config_path: Path) -> Study:
     if not isinstance(raw.get("allow_unlit", False), bool):
         errors.append(f"allow_unlit: expected true or false, got {_describe(raw['allow_unlit'])}")
     errors += _baseline_errors(raw.get("baseline"), algorithm_keys, "scene" in axes)
+    cost = _check_cost(raw.get("cost"), errors)
     if "spp" not in axes and "spp" not in base_job and not (
             variants and all(isinstance(v, dict) and "spp" in v for v in variants)):
         errors.append("base_job.spp: set spp in base_job, axes or every variant (the report is "
@@ -438,7 +472,7 @@ def parse_study(raw, config_path: Path) -> Study:
     if errors:
         raise ConfigError(errors)
     return Study(name, claim, config_path, base_job, axes, variants, seeds, reference,
-                 algorithm_keys, scenes, raw)
+                 algorithm_keys, scenes, raw, cost)
 
 
 def _check_study_scenes(base_job: dict, axes: dict, config_path: Path, errors: list[str]

@@ -25,11 +25,13 @@ from .report import (
     Table,
     bias_table,
     comparison_table,
+    cost_table,
     equal_time_table,
     expectation_table,
     job_notes,
     shown,
     slope_table,
+    suite_table,
 )
 from .store import Store
 
@@ -150,7 +152,9 @@ def build_html_page(store: Store, report: Report, plot_paths: list[Path],
         "verdict": _verdict(report),
         "config": html.escape(json.dumps(config, indent=2)),
         "comparison": _table(comparison_table(m)),
+        "suite": _section(suite_table(report)),
         "slopes": _table(slope_table(m)),
+        "cost": _section(cost_table(m)),
         "equal_time": _section(equal_time_table(m)),
         "bias": _section(bias_table(report)),
         "counts": html.escape(counts),

@@ -79,6 +79,23 @@ class Bias:
 
 
 @dataclass
+class Cost:
+    """An algorithm's cost job timed repeatedly, interleaved with the others' (cost.py)."""
+    algorithm: str
+    spp: int
+    repeats: int
+    median_s: float         # of the renderer's render_s
+    low_s: float
+    high_s: float
+    cpu: int
+
+    def at(self, spp: int) -> float:
+        """A job's cost at another spp: render_s (no scene load or BVH build) grows in
+        proportion to the samples."""
+        return self.median_s * spp / self.spp
+
+
+@dataclass
 class Cell:
     """One algorithm at one spp, over its seeds."""
     algorithm: str
@@ -87,8 +104,13 @@ class Cell:
     seeds: int
     metrics: dict[str, Estimate]
     render_s: float
-    efficiency: float       # 1 / (mean squared ranking metric x mean time), Veach's efficiency
+    efficiency: float       # 1 / (mean squared ranking metric x time), Veach's efficiency
     bias: Bias | None       # None without per-seed mean errors
+    time_s: float = math.nan   # what equal time means: the measured cost, else render_s
+
+    def __post_init__(self):
+        if math.isnan(self.time_s):
+            self.time_s = self.render_s
 
     def value(self, metric: str) -> float:
         """A metric's mean over seeds, or render_s / efficiency, by name."""
@@ -128,10 +150,11 @@ class Measurements:
     seed_results: list[SeedResult]
     cells: list[Cell]
     slopes: dict[tuple[str, str], Slope]      # (algorithm, metric) ->
-    time_lines: dict[tuple[str, str], Line]   # (algorithm, metric) -> metric vs render time
+    time_lines: dict[tuple[str, str], Line]   # (algorithm, metric) -> metric vs cell.time_s
     status_counts: dict[str, int] = field(default_factory=dict)
     failures: list[dict] = field(default_factory=list)
     warnings: list[str] = field(default_factory=list)
+    costs: dict[str, Cost] = field(default_factory=dict)   # algorithm -> its measured cost
 
     @property
     def algorithms(self) -> list[str]:
@@ -162,7 +185,8 @@ class Measurements:
             [r for r in self.seed_results if r.algorithm in keep],
             [c for c in self.cells if c.algorithm in keep],
             {k: v for k, v in self.slopes.items() if k[0] in keep},
-            {k: v for k, v in self.time_lines.items() if k[0] in keep})
+            {k: v for k, v in self.time_lines.items() if k[0] in keep},
+            costs={k: v for k, v in self.costs.items() if k in keep})
 
 
 def ranking_metric(config: dict) -> str:
@@ -198,7 +222,7 @@ def _bias(members: list[SeedResult]) -> Bias | None:
                 reference.image_mean)
 
 
-def _cell(members: list[SeedResult], metric: str) -> Cell:
+def _cell(members: list[SeedResult], metric: str, cost: Cost | None) -> Cell:
     first = members[0]
     names = [name for name in METRICS if all(
         r.metrics.get(name) is not None for r in members)]
@@ -206,12 +230,13 @@ def _cell(members: list[SeedResult], metric: str) -> Cell:
     for name in names:
         values = [r.metrics[name] for r in members]
         metrics[name] = Estimate(statistics.fmean(values), standard_error(values))
-    time_s = statistics.fmean(r.render_s for r in members)
+    render_s = statistics.fmean(r.render_s for r in members)
+    time_s = cost.at(first.spp) if cost else render_s
     squared = statistics.fmean(r.metrics[metric] ** 2 for r in members) if metric in metrics \
         else math.nan
     efficiency = 1.0 / (squared * time_s) if squared > 0 and time_s > 0 else math.inf
-    return Cell(first.algorithm, first.axes, first.spp, len(members), metrics, time_s,
-                efficiency, _bias(members))
+    return Cell(first.algorithm, first.axes, first.spp, len(members), metrics, render_s,
+                efficiency, _bias(members), time_s)
 
 
 def _per_seed_slopes(results: list[SeedResult], metric: str,
@@ -237,25 +262,29 @@ def _per_seed_slopes(results: list[SeedResult], metric: str,
 
 
 def time_line(cells: list[Cell], metric: str) -> Line | None:
-    """The metric's mean over seeds against mean render time, fitted in log-log over cells."""
+    """The metric's mean over seeds against each cell's time (its measured cost, else its mean
+    render time), fitted in log-log over cells."""
     cells = [c for c in cells if metric in c.metrics]
-    fit = log_log_fit([c.render_s for c in cells], [c.metrics[metric].mean for c in cells])
+    fit = log_log_fit([c.time_s for c in cells], [c.metrics[metric].mean for c in cells])
     if fit is None:
         return None
-    times = [c.render_s for c in cells]
+    times = [c.time_s for c in cells]
     return Line(fit[0], fit[1], (min(times), max(times)))
 
 
 def aggregate(study: str, claim: str, seed_results: list[SeedResult], metric: str = DEFAULT_METRIC,
-              slope_range: tuple[int, int] | None = None, axis_keys: list[str] | None = None
-              ) -> Measurements:
-    """Per-seed results -> the study's cells, slopes and time lines."""
+              slope_range: tuple[int, int] | None = None, axis_keys: list[str] | None = None,
+              costs: dict[str, Cost] | None = None) -> Measurements:
+    """Per-seed results -> the study's cells, slopes and time lines; with `costs`, equal time
+    is read off the measured costs instead of the renders' own times."""
+    costs = costs or {}
     groups = defaultdict(list)
     for result in seed_results:
         groups[(result.algorithm, result.spp)].append(result)
-    cells = [_cell(members, metric) for _, members in sorted(groups.items())]
+    cells = [_cell(members, metric, costs.get(algorithm))
+             for (algorithm, _), members in sorted(groups.items())]
     measurements = Measurements(study, claim, metric, axis_keys or [], seed_results, cells, {},
-                                {})
+                                {}, costs=costs)
     for algorithm in measurements.algorithms:
         mine = [r for r in seed_results if r.algorithm == algorithm]
         for name in measurements.metric_names:
@@ -342,6 +371,20 @@ def _seed_result(row, algorithm: str, keys: list[str], reference: Reference) -> 
                       math.nan if mean_error is None else mean_error, reference, scene_label(job))
 
 
+def _costs(rows, scene: str | None, qualified: bool) -> dict[str, Cost]:
+    """The stored cost timings of one scene (or, qualified, of all) -> a Cost per algorithm."""
+    timings = defaultdict(list)
+    for row in rows:
+        if scene is None or row["scene"] == scene:
+            label = f"scene={row['scene']} {row['algorithm']}" if qualified else row["algorithm"]
+            timings[label].append(row)
+    return {label: Cost(label, group[0]["spp"], len(group),
+                        statistics.median(r["render_s"] for r in group),
+                        min(r["render_s"] for r in group), max(r["render_s"] for r in group),
+                        group[0]["cpu"])
+            for label, group in timings.items()}
+
+
 def study_scenes(store: Store, study: str) -> list[str]:
     """The scenes of a study's finished jobs, by file stem."""
     return sorted({scene_label(json.loads(row["job_json"]))
@@ -366,7 +409,8 @@ def study_measurements(store: Store, study: str, scene: str | None = None) -> Me
                for row, label in zip(rows, labels, strict=True)]
     slope_range = config.get("slope_range")
     measurements = aggregate(study, config["claim"], results, ranking_metric(config),
-                             tuple(slope_range) if slope_range else None, keys)
+                             tuple(slope_range) if slope_range else None, keys,
+                             _costs(store.study_cost_rows(study), scene, qualified))
     measurements.status_counts = store.study_status_counts(study)
     measurements.failures = [dict(row) for row in store.study_failures(study)]
     measurements.warnings = _noise_warnings(results)

@@ -47,9 +47,11 @@ def plot_rmse_vs_time(m: Measurements, path: Path) -> Path:
     figure, axes = plt.subplots(figsize=(7, 5))
     for algorithm in m.algorithms:
         cells = [c for c in m.series(algorithm) if m.metric in c.metrics]
-        axes.plot([c.render_s for c in cells], [c.metrics[m.metric].mean for c in cells],
+        axes.plot([c.time_s for c in cells], [c.metrics[m.metric].mean for c in cells],
                   marker="o", label=algorithm)
-    axes.set(xscale="log", yscale="log", xlabel="render time (s, one thread)", ylabel=m.metric,
+    time = "cost (s, median of the interleaved, pinned timings)" if m.costs else \
+        "render time (s, one thread)"
+    axes.set(xscale="log", yscale="log", xlabel=time, ylabel=m.metric,
              title=f"{m.study}: {m.metric} vs render time")
     axes.legend(fontsize=7)
     axes.grid(True, which="both", alpha=0.3)

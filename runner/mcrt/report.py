@@ -96,8 +96,9 @@ def comparison_table(m: Measurements, axes: bool = False) -> Table:
     columns += [Column("spp", "spp"), Column("seeds", "seeds")]
     for name in m.metric_names:
         columns += [Column(name, f"{name}_mean"), Column("± s.e.", f"{name}_standard_error", 2)]
-    columns += [Column("render s", "render_s", 3),
-                Column(f"efficiency 1/({m.metric}²·s)", "efficiency", 3)]
+    columns += [Column("render s", "render_s", 3)]
+    columns += [Column("cost s", "cost_s", 3)] if m.costs else []
+    columns += [Column(f"efficiency 1/({m.metric}²·s)", "efficiency", 3)]
     rows = []
     for cell in m.cells:
         row = [cell.algorithm] + ([cell.axes.get(key, "") for key in m.axis_keys] if axes else [])
@@ -105,9 +106,29 @@ def comparison_table(m: Measurements, axes: bool = False) -> Table:
         for name in m.metric_names:
             estimate = cell.metrics.get(name)
             row += [estimate.mean, estimate.standard_error] if estimate else [None, None]
-        rows.append(row + [cell.render_s, cell.efficiency])
+        rows.append(row + [cell.render_s] + ([cell.time_s] if m.costs else [])
+                    + [cell.efficiency])
+    cost = " Cost: the median of the algorithm's interleaved, pinned timings (Cost table), " \
+        "scaled to the spp; efficiency uses it." if m.costs else ""
     return Table("comparison", "Comparison", "Means over seeds, ± their standard error; "
-                 f"ranked and judged by {m.metric}.", columns, rows)
+                 f"ranked and judged by {m.metric}.{cost}", columns, rows)
+
+
+def cost_table(m: Measurements) -> Table | None:
+    if not m.costs:
+        return None
+    columns = [Column("algorithm", "algorithm"), Column("spp", "spp"),
+               Column("repeats", "repeats"), Column("median render s", "median_s", 4),
+               Column("min s", "low_s", 4), Column("max s", "high_s", 4),
+               Column("spread %", "spread_percent", 2), Column("CPU", "cpu")]
+    rows = [[c.algorithm, c.spp, c.repeats, c.median_s, c.low_s, c.high_s,
+             100.0 * (c.high_s - c.low_s) / c.median_s if c.median_s > 0 else math.nan, c.cpu]
+            for _, c in sorted(m.costs.items())]
+    return Table("cost", "Cost", "Each algorithm's cost job (its job at this spp, the first "
+                 "seed) rendered `repeats` times, interleaved A B C A B C … with the other "
+                 "algorithms', one at a time on one pinned CPU; spread = (max − min) / median. "
+                 "Equal-time tables and verdicts use the median, scaled to each spp.",
+                 columns, rows)
 
 
 def slope_table(m: Measurements) -> Table:
@@ -148,9 +169,11 @@ def equal_time_table(m: Measurements) -> Table | None:
             for a, line in sorted(lines.items(), key=lambda item: item[1].at(middle))]
     note = (" The measured time ranges do not all overlap, so some values extrapolate the "
             "fitted lines." if extrapolated else "")
+    time = ("cost (the median of its interleaved, pinned timings, scaled to the spp)"
+            if m.costs else "render time")
     return Table("equal-time", "At equal time",
                  f"{metric} read off each algorithm's least-squares line log {metric} = a + b "
-                 "log(render time) over its spp at common times (one job, one thread), best "
+                 f"log({time}) over its spp at common times (one job, one thread), best "
                  f"first at the middle time.{note}", columns, rows)
 
 
@@ -215,7 +238,7 @@ def measured_tables(report: Report, with_equal_time: bool = True) -> list[Table]
             _for_scene(t, scene) for scene, sub in report.scenes.items()
             for t in measured_tables(sub, with_equal_time)]
     m = report.measurements
-    tables = [comparison_table(m), slope_table(m),
+    tables = [comparison_table(m), slope_table(m), cost_table(m),
               equal_time_table(m) if with_equal_time else None, bias_table(report)]
     return [t for t in tables if t is not None]
 
@@ -315,7 +338,8 @@ def format_csv(report: Report, per_seed: bool = False) -> str:
     else:
         # A suite's rows carry their scene (a column and a part of each label).
         tables = [t for t in (comparison_table(m, axes=True), suite_table(report),
-                              slope_table(m), equal_time_table(m), bias_table(report)) if t]
+                              slope_table(m), cost_table(m), equal_time_table(m),
+                              bias_table(report)) if t]
         tables += [expectation_table(report)] if report.outcomes else []
     for index, table in enumerate(tables):
         if index:
@@ -355,7 +379,8 @@ def format_json(report: Report, per_seed: bool = False) -> str:
     else:
         document["rows"] = _records(comparison_table(m, axes=True))
         document["slopes"] = [asdict(slope) for _, slope in sorted(m.slopes.items())]
-        for table in (suite_table(report), equal_time_table(m), bias_table(report)):
+        for table in (suite_table(report), cost_table(m), equal_time_table(m),
+                      bias_table(report)):
             if table:
                 document[table.id.replace("-", "_")] = _records(table)
     return json.dumps(_finite(document), indent=2) + "\n"

@@ -224,6 +224,23 @@ MIGRATIONS = [
       JOIN results r ON r.job_id = j.id JOIN reference_images f ON f.id = s.reference_id
     WHERE j.status = 'done';
     """,
+    # 5 -> 6: cost for equal-time comparisons (runner/mcrt/cost.py): each timed render of one
+    # algorithm's cost job, in the order they ran (interleaved with the other algorithms').
+    """
+    CREATE TABLE cost_timings (
+      id INTEGER PRIMARY KEY,
+      study_id INTEGER NOT NULL REFERENCES studies(id),
+      scene TEXT NOT NULL,
+      algorithm TEXT NOT NULL,
+      job_identity TEXT NOT NULL,
+      spp INTEGER NOT NULL,
+      repeat INTEGER NOT NULL,
+      cpu INTEGER NOT NULL,
+      render_s REAL NOT NULL,
+      wall_s REAL NOT NULL,
+      started_at REAL NOT NULL,
+      UNIQUE (study_id, job_identity, repeat));
+    """,
 ]
 SCHEMA_VERSION = len(MIGRATIONS)
 
@@ -616,6 +633,34 @@ class Store:
             "FROM study_jobs s JOIN studies t ON t.id = s.study_id "
             "JOIN jobs j ON j.id = s.job_id JOIN integration_results i ON i.job_id = j.id "
             "WHERE t.name = ? AND j.status = 'done' ORDER BY s.algorithm, s.spp, s.seed", (name,))
+    # ---- cost timings (runner/mcrt/cost.py) -------------------------------------------------
+
+    def costs_complete(self, study_id: int, identities: list[str], repeats: int) -> bool:
+        """Whether the study's stored timings are exactly `repeats` of each of these jobs."""
+        rows = self.query("SELECT job_identity, COUNT(*) AS n FROM cost_timings "
+                          "WHERE study_id = ? GROUP BY job_identity", (study_id,))
+        return {row["job_identity"]: row["n"] for row in rows} == dict.fromkeys(identities,
+                                                                                  repeats)
+
+    def forget_costs(self, study_id: int) -> None:
+        with self.transaction() as db:
+            db.execute("DELETE FROM cost_timings WHERE study_id = ?", (study_id,))
+
+    def record_cost(self, study_id: int, scene: str, algorithm: str, job_identity: str,
+                    spp: int, repeat: int, cpu: int, render_s: float, wall_s: float,
+                    started_at: float) -> None:
+        with self.transaction() as db:
+            db.execute("INSERT INTO cost_timings (study_id, scene, algorithm, job_identity, spp, "
+                       "repeat, cpu, render_s, wall_s, started_at) "
+                       "VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?)",
+                       (study_id, scene, algorithm, job_identity, spp, repeat, cpu, render_s,
+                        wall_s, started_at))
+
+    def study_cost_rows(self, name: str) -> list[sqlite3.Row]:
+        """The study's timed cost renders, in the order they ran."""
+        return self.query("SELECT c.scene, c.algorithm, c.spp, c.repeat, c.cpu, c.render_s, "
+                          "c.wall_s, c.started_at FROM cost_timings c JOIN studies t ON "
+                          "t.id = c.study_id WHERE t.name = ? ORDER BY c.started_at", (name,))
 
     def study_status_counts(self, name: str) -> dict[str, int]:
         rows = self.query("SELECT j.status, COUNT(*) AS n FROM study_jobs s "
