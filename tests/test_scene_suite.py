@@ -23,7 +23,7 @@ def suite_study(**overrides) -> dict:
 
 
 def test_suite_reports_per_scene_and_the_geometric_mean_over_scenes(mcrt):
-    mcrt.run("run", mcrt.write_config(suite_study()), "--jobs", "2", "--no-plots", "--no-html")
+    mcrt.run("run", mcrt.write_config(suite_study()), "--jobs", "2", "--no-plots")
     # One reference per scene, each rendering its own scene.
     references = mcrt.rows("SELECT image_key_json FROM reference_images")
     assert sorted(Path(json.loads(key)["scene"]).stem for (key,) in references) == [
@@ -54,6 +54,8 @@ def test_suite_reports_per_scene_and_the_geometric_mean_over_scenes(mcrt):
     assert "## Over all scenes" in markdown
     assert "## Scene `cornell-box`: Comparison" in markdown
     assert "## Scene `cornell-spheres`: Comparison" in markdown
+    page = (mcrt.db.parent / "html" / "suite" / "index.html").read_text()
+    assert '<table id="suite"' in page
 
 
 def test_transformed_scene_is_measured_against_the_unit_scene_reference(mcrt):
