@@ -58,7 +58,6 @@ class SeedResult:
     render_s: float         # one job's time (renderer's render_s; per estimate for integrals)
     mean_error: float = math.nan     # render − reference, mean over pixels and channels
     reference: Reference | None = None
-    scene: str = ""         # the scene's file stem (suites.scene_label)
 
 
 @dataclass
@@ -368,7 +367,7 @@ def _seed_result(row, algorithm: str, keys: list[str], reference: Reference) -> 
     job = json.loads(row["job_json"])
     return SeedResult(algorithm, _axis_values(keys, job, row["variant"]),
                       row["spp"], row["seed"], metrics, row["render_s"],
-                      math.nan if mean_error is None else mean_error, reference, scene_label(job))
+                      math.nan if mean_error is None else mean_error, reference)
 
 
 def _costs(rows, scene: str | None, qualified: bool) -> dict[str, Cost]:
