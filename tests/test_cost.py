@@ -19,7 +19,8 @@ def test_cost_timings_interleave_and_the_equal_time_table_uses_their_medians(mcr
     rows = mcrt.rows("SELECT algorithm, repeat, cpu, render_s, spp FROM cost_timings "
                      "ORDER BY started_at")
     algorithms = [row[0] for row in rows]
-    assert algorithms == ["sampler=independent", "sampler=sobol(randomize=owen)"] * 3
+    first_round = algorithms[:2]   # A B A B A B: each round renders every algorithm once
+    assert len(set(first_round)) == 2 and algorithms == first_round * 3
     assert [row[1] for row in rows] == [0, 0, 1, 1, 2, 2]
     assert {row[2] for row in rows} == {max(os.sched_getaffinity(0))}
     assert {row[4] for row in rows} == {COST["spp"]}

@@ -4,6 +4,7 @@ reference from another scene, each error naming its key path."""
 import pytest
 from study_configs import SCENES, minimal_config
 
+from mcrt.canonical import renderer_canonicalizer
 from mcrt.config import ConfigError, load_study
 from mcrt.references import plan_reference
 from mcrt.study_run import plan_study
@@ -28,20 +29,24 @@ def errors_of(path) -> list[str]:
     return caught.value.errors
 
 
-def plan_errors(path) -> list[str]:
+def planned(study, renderer):
+    return plan_study(study, "test", renderer_canonicalizer(renderer))
+
+
+def plan_errors(path, renderer) -> list[str]:
     study = load_study(path)
-    plan = plan_study(study, "test")
+    plan = planned(study, renderer)
     return suite_plan_errors(study.raw, [(p.job, p.variant, p.algorithm) for p, _, _ in plan.jobs])
 
 
-def test_a_suite_has_one_reference_per_scene_and_scene_is_no_algorithm(write_config):
+def test_a_suite_has_one_reference_per_scene_and_scene_is_no_algorithm(write_config, renderer):
     study = load_study(write_config(suite_config()))
     assert study.algorithm_keys == ["sampler"]
-    plan = plan_study(study, "test")
+    plan = planned(study, renderer)
     assert len(plan.jobs) == 2 * 2 * 2 * 2 and len(plan.references) == 2
     assert {p.algorithm for p, _, _ in plan.jobs} == {"sampler=independent",
                                                       "sampler=stratified"}
-    assert plan_errors(write_config(suite_config())) == []
+    assert plan_errors(write_config(suite_config()), renderer) == []
 
 
 def test_suite_structure_errors_name_their_key(write_config, tmp_path):
@@ -69,32 +74,33 @@ def test_suite_structure_errors_name_their_key(write_config, tmp_path):
     assert errors_of(write_config(missing))[0].startswith("axes.scene[1]: scene file ")
 
 
-def test_baseline_and_expectation_scene_checked_against_the_plan(write_config):
-    assert plan_errors(write_config(suite_config(baseline={"sampler": {"type": "halton"}}))) == [
+def test_baseline_and_expectation_scene_checked_against_the_plan(write_config, renderer):
+    halton = suite_config(baseline={"sampler": {"type": "halton"}})
+    assert plan_errors(write_config(halton), renderer) == [
         "baseline: matches none of the study's algorithms (sampler=independent; "
         "sampler=stratified)"]
     two = suite_config(axes=dict(suite_config()["axes"], **{"integrator.nee": [True, False]}),
                        algorithm=["sampler", "integrator.nee"])
-    assert plan_errors(write_config(two))[0].startswith("baseline: matches 2 algorithms")
+    assert plan_errors(write_config(two), renderer)[0].startswith("baseline: matches 2 algorithms")
     unknown = suite_config(expectations=[{"type": "slope", "algorithm": "sampler=independent",
                                           "within": [-1, 0], "scene": "nope"}])
-    assert plan_errors(write_config(unknown)) == [
+    assert plan_errors(write_config(unknown), renderer) == [
         "expectations[0].scene: no scene 'nope' in this study (its scenes, by file stem: "
         "cornell-box, cornell-box-light-unseen)"]
 
 
-def test_reference_scene_replaces_the_jobs_scene_in_the_reference(write_config):
+def test_reference_scene_replaces_the_jobs_scene_in_the_reference(write_config, renderer):
     unit = str(SCENES / "cornell-box.gltf")
     scaled = minimal_config(reference={"spp": 64, "chunks": 2, "scene": unit})
     scaled["base_job"]["scene"] = str(SCENES / "cornell-box-scale-1e4.gltf")
     study = load_study(write_config(scaled))
-    [reference] = plan_study(study, "test").references.values()
+    [reference] = planned(study, renderer).references.values()
     assert reference.image_key["scene"] == unit and reference.chunk_job(0)["scene"] == unit
     # The same identity as the unit scene's own reference: one image, shared.
     unit_study = load_study(write_config(minimal_config(), "unit.json"))
-    [unit_reference] = plan_study(unit_study, "test").references.values()
+    [unit_reference] = planned(unit_study, renderer).references.values()
     assert reference.identity == unit_reference.identity
-    job = plan_study(study, "test").jobs[0][0].job
+    job = planned(study, renderer).jobs[0][0].job
     own = plan_reference(job, study.scene.digest, unit_study.reference, "test")
     assert own.identity != reference.identity
     with_axis = suite_config(reference={"spp": 64, "chunks": 2, "scene": unit})
