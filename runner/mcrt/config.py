@@ -352,7 +352,7 @@ def _baseline_errors(baseline, algorithm_keys: list[str], suite: bool) -> list[s
                 'are divided by, such as {"sampler": {"type": "independent"}}'] if suite else []
     if not (isinstance(baseline, dict) and baseline):
         return [f"baseline: expected an object of algorithm key -> value, such as "
-                f'{{"sampler": {{"type": "independent"}}}}, got {baseline!r}']
+                f'{{"sampler": {{"type": "independent"}}}}, got {quote(baseline)}']
     return [f"baseline.{key}: not an algorithm key of this study (one of "
             f"{', '.join(algorithm_keys) or 'none'})" for key in baseline
             if key not in algorithm_keys]
@@ -406,8 +406,8 @@ def check_scenes(entries: list[tuple[str, object]], config_path: Path, errors: l
             continue
         path = resolve_scene(config_path, value).resolve()
         if path.stem in stems:
-            errors.append(f"{where}: its file stem {path.stem!r}, the scene's label in reports, "
-                          f"is also {stems[path.stem]}'s")
+            errors.append(f"{where}: its file stem {quote(path.stem)}, the scene's label in "
+                          f"reports, is also {stems[path.stem]}'s")
             continue
         try:
             bundles[str(path)] = load_scene_bundle(path)

@@ -13,6 +13,7 @@ from scipy import stats
 
 from .canonical import get_path
 from .measurements import Measurements, scene_label
+from .quoting import quote
 
 
 def _contains(value, wanted) -> bool:
@@ -56,8 +57,8 @@ def suite_plan_errors(config: dict, jobs) -> list[str]:
     for index, expectation in enumerate(config.get("expectations") or []):
         scene = expectation.get("scene") if isinstance(expectation, dict) else None
         if scene is not None and scene not in scenes:
-            errors.append(f"expectations[{index}].scene: no scene {scene!r} in this study (its "
-                          f"scenes, by file stem: {', '.join(scenes)})")
+            errors.append(f"expectations[{index}].scene: no scene {quote(scene)} in this study "
+                          f"(its scenes, by file stem: {', '.join(scenes)})")
     return errors
 
 
