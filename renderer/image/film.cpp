@@ -34,7 +34,7 @@ size_t Film::pixel_index(int x, int y) const {
   return static_cast<size_t>(y) * width_ + x;
 }
 
-void Film::add_sample(int x, int y, const glm::dvec3& radiance) {
+void Film::add_sample(int x, int y, const glm::dvec3& radiance, bool sees_emitter) {
   if (!std::isfinite(radiance.x) || !std::isfinite(radiance.y) || !std::isfinite(radiance.z)) {
     throw std::invalid_argument("non-finite radiance sample at pixel " + pixel_text(x, y));
   }
@@ -42,6 +42,7 @@ void Film::add_sample(int x, int y, const glm::dvec3& radiance) {
   sums.sum += radiance;
   sums.sum_of_squares += radiance * radiance;
   ++sums.count;
+  sums.emitter_count += sees_emitter;
 }
 
 PixelStats Film::pixel_stats(int x, int y) const {
@@ -51,6 +52,7 @@ PixelStats Film::pixel_stats(int x, int y) const {
   if (sums.count == 0) return stats;
   const double n = static_cast<double>(sums.count);
   stats.mean = sums.sum / n;
+  stats.emitter_fraction = static_cast<double>(sums.emitter_count) / n;
   if (sums.count < 2) return stats;
   for (int c = 0; c < 3; ++c) {
     // Unbiased sample variance; rounding can push Q - S^2/n a hair below zero.
@@ -65,20 +67,24 @@ Image Film::to_image(bool with_aovs) const {
   Image image;
   image.width = width_;
   image.height = height_;
-  image.channel_names = {"R", "G", "B"};
+  image.channel_names = {"R", "G", "B", "emitter_fraction"};
   if (with_aovs) {
     image.channel_names.insert(image.channel_names.end(),
                                {"variance.R", "variance.G", "variance.B", "spp"});
   }
+  constexpr int kEmitterChannel = 3, kVarianceChannel = 4, kSppChannel = 7;
   image.data.resize(static_cast<size_t>(width_) * height_ * image.channels());
   for (int y = 0; y < height_; ++y) {
     for (int x = 0; x < width_; ++x) {
       const PixelStats stats = pixel_stats(x, y);
       for (int c = 0; c < 3; ++c) {
         image.at(x, y, c) = static_cast<float>(stats.mean[c]);
-        if (with_aovs) image.at(x, y, 3 + c) = static_cast<float>(stats.variance_of_mean[c]);
+        if (with_aovs) {
+          image.at(x, y, kVarianceChannel + c) = static_cast<float>(stats.variance_of_mean[c]);
+        }
       }
-      if (with_aovs) image.at(x, y, 6) = static_cast<float>(stats.samples);
+      image.at(x, y, kEmitterChannel) = static_cast<float>(stats.emitter_fraction);
+      if (with_aovs) image.at(x, y, kSppChannel) = static_cast<float>(stats.samples);
     }
   }
   return image;
@@ -93,6 +99,7 @@ void Film::merge(const Film& other) {
     pixels_[i].sum += other.pixels_[i].sum;
     pixels_[i].sum_of_squares += other.pixels_[i].sum_of_squares;
     pixels_[i].count += other.pixels_[i].count;
+    pixels_[i].emitter_count += other.pixels_[i].emitter_count;
   }
 }
 

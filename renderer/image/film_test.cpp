@@ -143,17 +143,17 @@ TEST(Film, ToImageChannels) {
   film.add_sample(1, 0, {1.0, 2.0, 3.0});
   film.add_sample(1, 0, {3.0, 2.0, 1.0});
   const Image plain = film.to_image(false);
-  EXPECT_EQ(plain.channel_names, (std::vector<std::string>{"R", "G", "B"}));
+  EXPECT_EQ(plain.channel_names, (std::vector<std::string>{"R", "G", "B", "emitter_fraction"}));
   EXPECT_EQ(plain.width, 2);
   EXPECT_EQ(plain.height, 1);
-  ASSERT_EQ(plain.data.size(), 6u);
+  ASSERT_EQ(plain.data.size(), 8u);
   EXPECT_EQ(plain.at(1, 0, 0), 2.0f);
   EXPECT_EQ(plain.at(0, 0, 0), 0.0f) << "a pixel without samples is black";
 
   const Image with_aovs = film.to_image(true);
   EXPECT_EQ(with_aovs.channel_names,
-            (std::vector<std::string>{"R", "G", "B", "variance.R", "variance.G", "variance.B",
-                                      "spp"}));
+            (std::vector<std::string>{"R", "G", "B", "emitter_fraction", "variance.R",
+                                      "variance.G", "variance.B", "spp"}));
   // R: 1, 3 -> s^2 = 2, variance of mean 1; G: 2, 2 -> 0; B like R.
   EXPECT_EQ(with_aovs.at(1, 0, with_aovs.channel_index("R")), 2.0f);
   EXPECT_EQ(with_aovs.at(1, 0, with_aovs.channel_index("variance.R")), 1.0f);
@@ -161,6 +161,24 @@ TEST(Film, ToImageChannels) {
   EXPECT_EQ(with_aovs.at(1, 0, with_aovs.channel_index("variance.B")), 1.0f);
   EXPECT_EQ(with_aovs.at(1, 0, with_aovs.channel_index("spp")), 2.0f);
   EXPECT_EQ(with_aovs.at(0, 0, with_aovs.channel_index("spp")), 0.0f);
+}
+
+TEST(Film, EmitterFractionIsTheShareOfSamplesThatSawAnEmitter) {
+  // Pixel (0, 0): 1 of 4 samples saw an emitter; (1, 0): none. Split over two films and merged,
+  // the counts add, so the fraction is the same as one film's.
+  Film first(2, 1), second(2, 1);
+  first.add_sample(0, 0, glm::dvec3(17.0), true);
+  first.add_sample(0, 0, glm::dvec3(0.2), false);
+  for (int i = 0; i < 2; ++i) second.add_sample(0, 0, glm::dvec3(0.2), false);
+  first.add_sample(1, 0, glm::dvec3(0.2));
+  first.merge(second);
+  EXPECT_EQ(first.pixel_stats(0, 0).emitter_fraction, 0.25);
+  EXPECT_EQ(first.pixel_stats(1, 0).emitter_fraction, 0.0);
+  const Image image = first.to_image(false);
+  const int channel = image.channel_index("emitter_fraction");
+  ASSERT_GE(channel, 0);
+  EXPECT_EQ(image.at(0, 0, channel), 0.25f);
+  EXPECT_EQ(image.at(1, 0, channel), 0.0f);
 }
 
 TEST(Film, RefusesNonFiniteSamplesAndPixelsOutside) {

@@ -95,6 +95,7 @@ IntegratorSettings parse_integrator(const nlohmann::json& v) {
                          ? LightSampling::area
                          : LightSampling::solid_angle;
   s.branching = static_cast<int>(reader.integer("branching", s.branching, 1, kMaxBranching));
+  s.hide_emitters = reader.boolean("hide_emitters", s.hide_emitters);
   const nlohmann::json& roulette = reader.value("roulette");
   if (!roulette.is_null()) {
     JsonReader rr(roulette, "integrator.roulette");
@@ -138,6 +139,7 @@ nlohmann::json canonical_json(const Job& job) {
                      {"hemisphere", hemisphere_name(s.hemisphere)},
                      {"light_sampling", s.light_sampling == LightSampling::area ? "area" : "solid_angle"},
                      {"branching", s.branching},
+                     {"hide_emitters", s.hide_emitters},
                      {"roulette",
                       {{"mode", roulette_name(s.roulette.mode)},
                        {"p", s.roulette.p},

@@ -34,6 +34,9 @@ struct IntegratorSettings {
   LightSampling light_sampling = LightSampling::area;
   int branching = 1;
   RouletteSettings roulette;
+  // Mitsuba 3's hide_emitters: camera rays see emitters (and the background) as black; light
+  // found after a bounce, by NEE or BSDF sampling, is unchanged.
+  bool hide_emitters = false;
 };
 
 inline constexpr int kUnboundedDepth = -1;

@@ -43,6 +43,10 @@ TEST(ParseJob, HashIgnoresThreadsAndOutputsButNotTheImage) {
   EXPECT_NE(parse_job({{"scene", kScene}, {"integrator", {{"roulette", {{"p", 0.5}}}}}}).hash, base);
   // Explicit defaults are the same job.
   EXPECT_EQ(parse_job({{"scene", kScene}, {"spp", 16}}).hash, base);
+  EXPECT_EQ(parse_job({{"scene", kScene}, {"integrator", {{"hide_emitters", false}}}}).hash, base);
+  const Job hidden = parse_job({{"scene", kScene}, {"integrator", {{"hide_emitters", true}}}});
+  EXPECT_TRUE(hidden.integrator.hide_emitters);
+  EXPECT_NE(hidden.hash, base);
 }
 
 TEST(ParseJob, RejectsBadInputNamingTheKey) {
@@ -64,6 +68,7 @@ TEST(ParseJob, RejectsBadInputNamingTheKey) {
   EXPECT_EQ(rejected_at(with("integrator", {{"branching", 0}})), "integrator.branching");
   EXPECT_EQ(rejected_at(with("integrator", {{"hemisphere", "sphere"}})), "integrator.hemisphere");
   EXPECT_EQ(rejected_at(with("integrator", {{"nee", 1}})), "integrator.nee");
+  EXPECT_EQ(rejected_at(with("integrator", {{"hide_emitters", "yes"}})), "integrator.hide_emitters");
   EXPECT_EQ(rejected_at(with("integrator", {{"typo", 1}})), "integrator.typo");
   EXPECT_EQ(rejected_at(with("background", {1, -1, 1})), "background[1]");
   EXPECT_EQ(rejected_at(with("output", {{"exr", "no/such/dir/x.exr"}})), "output.exr");

@@ -28,10 +28,13 @@ glm::dvec3 PathTracer::radiance(const PixelSample& sample, const Ray& camera_ray
                                 ShadowBatch& shadows, RenderCounters& counters) const {
   ++counters.camera_paths;
   ++counters.camera_rays;
-  if (!first_hit) return background_;
+  // hide_emitters (Mitsuba 3's meaning): what the camera ray itself finds, an emitter or the
+  // background, is black; light reached after a bounce is not touched.
+  const bool shown = !settings_.hide_emitters;
+  if (!first_hit) return shown ? glm::dvec3(background_) : glm::dvec3(0.0);
   const SurfaceHit& hit = *first_hit;
   const glm::vec3 wo = -camera_ray.direction;
-  glm::dvec3 radiance = lights_.emitted(hit.triangle, wo);
+  glm::dvec3 radiance = shown ? glm::dvec3(lights_.emitted(hit.triangle, wo)) : glm::dvec3(0.0);
   if (depth_cap_ == 0) {
     ++counters.depth_cut_paths;
     return radiance;
@@ -41,6 +44,11 @@ glm::dvec3 PathTracer::radiance(const PixelSample& sample, const Ray& camera_ray
   glm::dvec3 branches(0.0);
   for (int b = 0; b < branching; ++b) branches += trace_branch(sample, hit, wo, b, shadows, counters);
   return radiance + branches / double(branching);
+}
+
+bool PathTracer::camera_sees_emitter(const Ray& camera_ray, const SurfaceHit* first_hit) const {
+  if (!first_hit) return !is_black(background_);
+  return !is_black(lights_.emitted(first_hit->triangle, -camera_ray.direction));
 }
 
 glm::dvec3 PathTracer::trace_branch(const PixelSample& sample, SurfaceHit hit, glm::vec3 wo, uint32_t branch,

@@ -29,6 +29,11 @@ class PathTracer {
   glm::dvec3 radiance(const PixelSample& sample, const Ray& camera_ray, const SurfaceHit* first_hit,
                       ShadowBatch& shadows, RenderCounters& counters) const;
 
+  // Whether the camera ray's first hit emits toward the camera: an emissive triangle seen from
+  // its emitting side or, for a ray that leaves the scene, a background that is not black. The
+  // emitter mask's indicator (docs/job.md), whatever hide_emitters says.
+  bool camera_sees_emitter(const Ray& camera_ray, const SurfaceHit* first_hit) const;
+
   const EmbreeScene& geometry() const { return geometry_; }
 
  private:

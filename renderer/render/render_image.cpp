@@ -46,7 +46,7 @@ class SampleRun {
     for (const Estimate& e : estimates_) {
       const glm::dvec3 radiance = e.unshadowed + shadows_.visible_sum(e.shadows_begin, e.shadows_end);
       if (std::isfinite(radiance.x) && std::isfinite(radiance.y) && std::isfinite(radiance.z))
-        film_.add_sample(int(e.sample.x), int(e.sample.y), radiance);
+        film_.add_sample(int(e.sample.x), int(e.sample.y), radiance, e.sees_emitter);
       else
         ++counters_.discarded_samples;
     }
@@ -62,6 +62,7 @@ class SampleRun {
     PixelSample sample;
     glm::dvec3 unshadowed;  // the estimate without its direct-light terms
     uint32_t shadows_begin, shadows_end;
+    bool sees_emitter;  // the camera ray's first hit emits toward the camera (the emitter mask)
   };
 
   // The queued camera rays' first hits in one packet, then their paths, in queue order.
@@ -77,8 +78,10 @@ class SampleRun {
       Estimate& e = estimates_.emplace_back();
       e.sample = camera_samples_[i];
       e.shadows_begin = shadows_.size();
-      e.unshadowed = tracer_.radiance(camera_samples_[i], Ray{camera_origins_[i], camera_directions_[i]},
-                                      found[i] ? &hits[i] : nullptr, shadows_, counters_);
+      const Ray camera_ray{camera_origins_[i], camera_directions_[i]};
+      const SurfaceHit* first_hit = found[i] ? &hits[i] : nullptr;
+      e.unshadowed = tracer_.radiance(camera_samples_[i], camera_ray, first_hit, shadows_, counters_);
+      e.sees_emitter = tracer_.camera_sees_emitter(camera_ray, first_hit);
       e.shadows_end = shadows_.size();
     }
   }
