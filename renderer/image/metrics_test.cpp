@@ -108,9 +108,79 @@ TEST(CompareImages, NonFiniteSampleIsBadInput) {
       << error->what();
 }
 
-TEST(MetricsJson, HasTheFourNamedNumbers) {
-  const nlohmann::json json = to_json(ImageMetrics{0.25, 0.5, 0.125, -0.0625});
-  EXPECT_EQ(json, nlohmann::json::parse(R"({"rmse": 0.25, "rel_mse": 0.5, "mae": 0.125, "mean_error": -0.0625})"));
+TEST(CompareImages, DisplayRmseComparesClampedSrgbEncodings) {
+  // Reference (0.5, 2, 0) | (0.001, 1, 1); test (0.25, 3, -0.1) | (0.001, 1, 1). Encoded and
+  // clamped: 2 and 3 both become 1, -0.1 and 0 both 0, so only R of pixel 0 differs:
+  // sRGB(0.5) = 0.7353569830524495, sRGB(0.25) = 0.5370987304831942, over 6 samples. The HDR
+  // RMSE is dominated by the 2 -> 3 step instead.
+  const float reference_rgb[2][3] = {{0.5f, 2.0f, 0.0f}, {0.001f, 1.0f, 1.0f}};
+  const float test_rgb[2][3] = {{0.25f, 3.0f, -0.1f}, {0.001f, 1.0f, 1.0f}};
+  const ImageMetrics metrics = compare_images(two_pixels(test_rgb, {"R", "G", "B"}),
+                                              two_pixels(reference_rgb, {"R", "G", "B"}));
+  const double step = 0.7353569830524495 - 0.5370987304831942;
+  EXPECT_NEAR(metrics.rmse_display, std::sqrt(step * step / 6.0), 1e-7);
+  EXPECT_NEAR(metrics.rmse, std::sqrt((0.0625 + 1.0 + 0.01) / 6.0), 1e-7);
+}
+
+// A width x height R, G, B, emitter_fraction image: R = G = B = `value`, fraction 0.
+Image flat_image(int width, int height, float value) {
+  Image image{width, height, {"R", "G", "B", "emitter_fraction"}, {}};
+  image.data.assign(static_cast<size_t>(width) * height * 4, value);
+  for (int y = 0; y < height; ++y)
+    for (int x = 0; x < width; ++x) image.at(x, y, 3) = 0.0f;
+  return image;
+}
+
+TEST(CompareImages, MaskedRmseLeavesOutPixelsNearOnesThatSeeAnEmitter) {
+  // 4x3 reference, 0.5 everywhere; pixel (0, 0) saw an emitter in 1 % of its samples, so it and
+  // its neighbours (1, 0), (0, 1), (1, 1) are left out: 8 pixels remain. The test image errs
+  // by 10 at (1, 1) (an outline pixel, left out), by 0.3 in every channel at (3, 2) and by 0.1
+  // at (2, 0): masked RMSE = sqrt((3 * 0.09 + 3 * 0.01) / (3 * 8)).
+  Image reference = flat_image(4, 3, 0.5f);
+  reference.at(0, 0, 3) = 0.01f;
+  Image test = flat_image(4, 3, 0.5f);
+  for (int c = 0; c < 3; ++c) {
+    test.at(1, 1, c) = 10.5f;
+    test.at(3, 2, c) = 0.8f;
+    test.at(2, 0, c) = 0.6f;
+  }
+  const ImageMetrics metrics = compare_images(test, reference);
+  ASSERT_TRUE(metrics.rmse_masked_pixels);
+  EXPECT_EQ(*metrics.rmse_masked_pixels, 8);
+  ASSERT_TRUE(metrics.rmse_masked);
+  EXPECT_NEAR(*metrics.rmse_masked, std::sqrt((0.27 + 0.03) / 24.0), 1e-6);
+  EXPECT_NEAR(metrics.rmse, std::sqrt((3 * 100.0 + 0.27 + 0.03) / 36.0), 1e-5);
+}
+
+TEST(CompareImages, MaskNeedsTheReferencesChannelNotTheTestImages) {
+  // Without emitter_fraction in the reference there is no mask, whatever the test image has.
+  Image with_mask = flat_image(2, 2, 0.5f);
+  Image without_mask{2, 2, {"R", "G", "B"}, std::vector<float>(12, 0.25f)};
+  const ImageMetrics unmasked = compare_images(with_mask, without_mask);
+  EXPECT_FALSE(unmasked.rmse_masked);
+  EXPECT_FALSE(unmasked.rmse_masked_pixels);
+  // Every pixel of a 2x2 image neighbours (1, 1): none is left to measure.
+  with_mask.at(1, 1, 3) = 1.0f;
+  const ImageMetrics all_out = compare_images(without_mask, with_mask);
+  EXPECT_FALSE(all_out.rmse_masked);
+  ASSERT_TRUE(all_out.rmse_masked_pixels);
+  EXPECT_EQ(*all_out.rmse_masked_pixels, 0);
+}
+
+TEST(MetricsJson, HasTheNamedNumbersAndNullsForAnAbsentMask) {
+  ImageMetrics metrics;
+  metrics.rmse = 0.25;
+  metrics.rel_mse = 0.5;
+  metrics.mae = 0.125;
+  metrics.mean_error = -0.0625;
+  metrics.rmse_display = 0.0078125;
+  EXPECT_EQ(to_json(metrics), nlohmann::json::parse(R"({"rmse": 0.25, "rel_mse": 0.5, "mae": 0.125,
+      "mean_error": -0.0625, "rmse_display": 0.0078125, "rmse_masked": null,
+      "rmse_masked_pixels": null})"));
+  metrics.rmse_masked = 0.375;
+  metrics.rmse_masked_pixels = 4000;
+  EXPECT_EQ(to_json(metrics)["rmse_masked"], 0.375);
+  EXPECT_EQ(to_json(metrics)["rmse_masked_pixels"], 4000);
 }
 
 }  // namespace
