@@ -18,12 +18,12 @@ constexpr double kSigmas = 4.0;
 // loader's float rounding of it is within the tests' 1e-5 relative tolerance.
 const glm::dvec3 kLightRadiance = glm::dvec3(1.0, 0.7058823529411765, 0.23529411764705882) * 17.0;
 
-nlohmann::json cornell_job(bool hide_emitters, int seed) {
+nlohmann::json cornell_job(bool hide_emitters, int seed, bool nee = true) {
   return {{"scene", "configs/scenes/cornell-box.gltf"},
           {"resolution", {32, 32}},
           {"spp", 16},
           {"seed", seed},
-          {"integrator", {{"hide_emitters", hide_emitters}}}};
+          {"integrator", {{"hide_emitters", hide_emitters}, {"nee", nee}}}};
 }
 
 TEST(HideEmitters, RemovesExactlyTheEmissionCameraRaysFind) {
@@ -56,22 +56,25 @@ TEST(HideEmitters, RemovesExactlyTheEmissionCameraRaysFind) {
 
 TEST(HideEmitters, KeepsTheExpectedValueOfPixelsThatSeeNoLight) {
   // Independent seeds: the mean over the pixels that see no emitter agrees within 4 standard
-  // errors (per-pixel variances of the mean, pixels independent).
-  const testing::Rendered shown = render_job(cornell_job(false, 11));
-  const testing::Rendered hidden = render_job(cornell_job(true, 12));
-  for (int c = 0; c < 3; ++c) {
-    double difference = 0.0, variance = 0.0;
-    int n = 0;
-    for (int y = 0; y < 32; ++y)
-      for (int x = 0; x < 32; ++x) {
-        const PixelStats a = shown.film.pixel_stats(x, y), b = hidden.film.pixel_stats(x, y);
-        if (a.emitter_fraction > 0.0 || b.emitter_fraction > 0.0) continue;
-        difference += b.mean[c] - a.mean[c];
-        variance += a.variance_of_mean[c] + b.variance_of_mean[c];
-        ++n;
-      }
-    ASSERT_GT(n, 900);
-    EXPECT_NEAR(difference / n, 0.0, kSigmas * std::sqrt(variance) / n) << "channel " << c;
+  // errors (per-pixel variances of the mean, pixels independent). Without NEE all direct light
+  // is emission found by BSDF-sampled rays, so hiding it there would be a gross bias.
+  for (bool nee : {true, false}) {
+    const testing::Rendered shown = render_job(cornell_job(false, 11, nee));
+    const testing::Rendered hidden = render_job(cornell_job(true, 12, nee));
+    for (int c = 0; c < 3; ++c) {
+      double difference = 0.0, variance = 0.0;
+      int n = 0;
+      for (int y = 0; y < 32; ++y)
+        for (int x = 0; x < 32; ++x) {
+          const PixelStats a = shown.film.pixel_stats(x, y), b = hidden.film.pixel_stats(x, y);
+          if (a.emitter_fraction > 0.0 || b.emitter_fraction > 0.0) continue;
+          difference += b.mean[c] - a.mean[c];
+          variance += a.variance_of_mean[c] + b.variance_of_mean[c];
+          ++n;
+        }
+      ASSERT_GT(n, 900);
+      EXPECT_NEAR(difference / n, 0.0, kSigmas * std::sqrt(variance) / n) << "channel " << c << " nee " << nee;
+    }
   }
 }
 
