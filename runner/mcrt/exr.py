@@ -1,4 +1,5 @@
-"""Linear float EXR in and out as numpy arrays (height, width, 3), via the OpenEXR package."""
+"""Linear float EXR in and out as numpy arrays (height, width, 3), via the OpenEXR package;
+single channels such as the renderer's emitter_fraction (docs/job.md) as (height, width)."""
 
 import io
 
@@ -18,11 +19,23 @@ def read_rgb(source) -> np.ndarray:
         return np.stack([channels[name].pixels.astype(np.float32) for name in "RGB"], axis=-1)
 
 
-def encode_rgb(rgb: np.ndarray) -> bytes:
-    """An EXR file (ZIP-compressed float32 R, G, B) as bytes, for an atomic write by the caller."""
+def read_channel(source, name: str) -> np.ndarray | None:
+    """Channel `name` of an EXR file (path or bytes) as float32 (height, width); None if the
+    file has no such channel."""
+    source = io.BytesIO(source) if isinstance(source, bytes | bytearray) else str(source)
+    with OpenEXR.File(source, separate_channels=True) as image:
+        channel = image.channels().get(name)
+        return None if channel is None else channel.pixels.astype(np.float32)
+
+
+def encode_rgb(rgb: np.ndarray, extra: dict[str, np.ndarray] | None = None) -> bytes:
+    """An EXR file (ZIP-compressed float32 R, G, B, plus the (height, width) `extra` channels by
+    name) as bytes, for an atomic write by the caller."""
     header = {"compression": OpenEXR.ZIP_COMPRESSION, "type": OpenEXR.scanlineimage}
     channels = {name: np.ascontiguousarray(rgb[..., index], dtype=np.float32)
                 for index, name in enumerate("RGB")}
+    channels.update({name: np.ascontiguousarray(values, dtype=np.float32)
+                     for name, values in (extra or {}).items()})
     buffer = io.BytesIO()
     with OpenEXR.File(header, channels) as image:
         image.write(buffer)

@@ -69,3 +69,14 @@ def merge_chunks(chunks: list[np.ndarray], counts: list[int]) -> tuple[np.ndarra
     merged = np.tensordot(weights, stack, axes=1) / total
     spread = np.tensordot(weights, (stack - merged) ** 2, axes=1) / (len(chunks) - 1)
     return merged, float((spread / total).mean())
+
+
+def merge_emitter_fractions(fractions: list[np.ndarray | None],
+                            counts: list[int]) -> np.ndarray | None:
+    """The merged reference's emitter mask data (docs/job.md): each chunk's per-pixel fraction
+    of camera samples that saw an emitter, weighted by its sample count like the image. None
+    when a chunk has no such channel (a renderer before 0.3.0): then there is no mask."""
+    if any(fraction is None for fraction in fractions):
+        return None
+    return np.average(np.stack(fractions).astype(np.float64), axis=0,
+                      weights=np.asarray(counts, dtype=np.float64))

@@ -134,6 +134,13 @@ MIGRATIONS = [
       recorded_at REAL NOT NULL);
     """,
     _relative_image_paths,
+    # 3 -> 4: the renderer's emitter-masked and display-referred errors (docs/job.md#metrics);
+    # NULL for results recorded before, and rmse_masked also when the reference has no mask.
+    """
+    ALTER TABLE results ADD COLUMN rmse_masked REAL;
+    ALTER TABLE results ADD COLUMN rmse_masked_pixels INTEGER;
+    ALTER TABLE results ADD COLUMN rmse_display REAL;
+    """,
 ]
 SCHEMA_VERSION = len(MIGRATIONS)
 
@@ -382,13 +389,16 @@ class Store:
                 "INSERT OR IGNORE INTO results (job_id, rmse, rel_mse, mae, corrected_mse, load_s,"
                 " bvh_s, render_s, total_s, wall_s, camera_paths, camera_rays, bounce_rays, "
                 "shadow_rays, mrays_per_s, paths_per_s, image_path, image_checksum, result_json, "
-                "recorded_at) VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)",
+                "recorded_at, rmse_masked, rmse_masked_pixels, rmse_display) "
+                "VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)",
                 (job_id, metrics.get("rmse"), metrics.get("rel_mse"), metrics.get("mae"),
                  corrected_mse, timings.get("load_s"), timings.get("bvh_s"),
                  timings.get("render_s"), timings.get("total_s"), wall_s,
                  counts.get("camera_paths"), counts.get("camera_rays"), counts.get("bounce_rays"),
                  counts.get("shadow_rays"), result.get("mrays_per_s"), result.get("paths_per_s"),
-                 self._stored(image_path), image_checksum, json.dumps(result), time.time()))
+                 self._stored(image_path), image_checksum, json.dumps(result), time.time(),
+                 metrics.get("rmse_masked"), metrics.get("rmse_masked_pixels"),
+                 metrics.get("rmse_display")))
             db.execute("UPDATE jobs SET status = 'done', exit_code = 0, error = NULL, "
                        "stderr = NULL, claimed_by = NULL, lease_until = NULL, updated_at = ? "
                        "WHERE id = ?", (time.time(), job_id))
@@ -460,7 +470,8 @@ class Store:
         """One row per finished job of the study, joined with its result and reference."""
         return self.query(
             "SELECT s.algorithm, s.variant, s.spp, s.seed, j.identity, r.rmse, r.rel_mse, r.mae, "
-            "r.corrected_mse, r.render_s, r.wall_s, r.paths_per_s, "
+            "r.corrected_mse, r.rmse_masked, r.rmse_masked_pixels, r.rmse_display, "
+            "r.render_s, r.wall_s, r.paths_per_s, "
             "mcrt_located(r.image_path) AS image_path, "
             "json_extract(r.result_json, '$.metrics.mean_error') AS mean_error, j.job_json, "
             "j.pixels, mcrt_located(f.path) AS reference_path, "

@@ -4,7 +4,7 @@ import math
 
 import numpy as np
 
-from mcrt.references import merge_chunks
+from mcrt.references import merge_chunks, merge_emitter_fractions
 
 
 def test_merge_is_the_sample_weighted_mean_in_double():
@@ -34,3 +34,16 @@ def test_noise_estimate_is_unbiased_within_four_standard_errors():
 def test_identical_chunks_have_no_noise():
     chunk = np.full((2, 2, 3), 0.25)
     assert merge_chunks([chunk, chunk], [4, 4])[1] == 0.0
+
+
+def test_emitter_fractions_merge_by_sample_count():
+    # A pixel that saw the light in 1 of 4 samples of one chunk and 0 of 12 of the other saw
+    # it in 1 of 16 merged: (4 * 0.25 + 12 * 0) / 16.
+    first = np.array([[0.25, 1.0]], dtype=np.float32)
+    second = np.array([[0.0, 1.0]], dtype=np.float32)
+    merged = merge_emitter_fractions([first, second], [4, 12])
+    np.testing.assert_array_equal(merged, [[1 / 16, 1.0]])
+
+
+def test_no_emitter_mask_when_a_chunk_has_none():
+    assert merge_emitter_fractions([np.zeros((1, 1)), None], [1, 1]) is None
