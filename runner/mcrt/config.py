@@ -18,7 +18,7 @@ from .verdict import expectation_errors
 
 # expectations, slope_range and reading are the verdict's (runner/mcrt/verdict.py, docs/studies.md).
 STUDY_KEYS = {"name", "claim", "base_job", "axes", "variants", "seeds", "reference", "algorithm",
-              "expectations", "slope_range", "reading"}
+              "expectations", "slope_range", "reading", "metric"}
 REFERENCE_KEYS = {"spp", "sampler", "chunks", "seed_base"}
 # Job keys the runner sets on every job itself; a config may not set them.
 RUNNER_OWNED = {"threads": "set by the runner (one thread per job)",
@@ -28,6 +28,11 @@ RUNNER_OWNED = {"threads": "set by the runner (one thread per job)",
 MAX_SPP = 1048576
 DEFAULT_SEED_BASE = 1_000_000   # reference chunk seeds start here, far from study seeds
 NAME_PATTERN = re.compile(r"^[a-z0-9][a-z0-9._-]{0,63}$")
+# The error a study's ranking and expectations use (docs/config.md#metric), each a result
+# column (docs/schema.md). The default leaves out the pixels whose reference sees an emitter:
+# there whole-image error measures the light's anti-aliased outline, not the estimator.
+METRICS = ("rmse", "rmse_masked", "rmse_display", "rel_mse")
+DEFAULT_METRIC = "rmse_masked"
 
 
 class ConfigError(Exception):
@@ -63,6 +68,7 @@ class Study:
     algorithm_keys: list[str]
     scene: SceneBundle
     raw: dict = field(repr=False)
+    metric: str = DEFAULT_METRIC
 
 
 def _is_int(value) -> bool:
@@ -222,6 +228,14 @@ def _check_algorithm(algorithm, axes: dict, variants: list, errors: list[str]) -
     return algorithm
 
 
+def _check_metric(metric, errors: list[str]) -> str:
+    if metric is None:
+        return DEFAULT_METRIC
+    if metric not in METRICS:
+        errors.append(f"metric: expected one of {', '.join(METRICS)}, got {_describe(metric)}")
+    return metric
+
+
 def resolve_scene(config_path: Path, scene: str) -> Path:
     """A relative `scene` is taken from the config file's folder (like an include path), so a
     config and its scenes can move together."""
@@ -268,6 +282,7 @@ def parse_study(raw, config_path: Path) -> Study:
     seed_base = reference.seed_base if reference else DEFAULT_SEED_BASE
     seeds = _check_seeds(raw.get("seeds"), seed_base, errors)
     algorithm_keys = _check_algorithm(raw.get("algorithm"), axes, variants, errors)
+    metric = _check_metric(raw.get("metric"), errors)
     errors += expectation_errors(raw.get("expectations"), None) + slope_range_errors(
         raw.get("slope_range"))
     if "spp" not in axes and "spp" not in base_job and not (
@@ -277,7 +292,7 @@ def parse_study(raw, config_path: Path) -> Study:
     if errors:
         raise ConfigError(errors)
     return Study(name, claim, config_path, base_job, axes, variants, seeds, reference,
-                 algorithm_keys, scene, raw)
+                 algorithm_keys, scene, raw, metric=metric)
 
 
 def load_study(config_path) -> Study:

@@ -19,6 +19,19 @@ def test_minimal_config_loads(write_config):
     assert study.name == "tiny"
     assert study.algorithm_keys == []
     assert study.reference.chunks == 2
+    assert study.metric == "rmse_masked"
+
+
+@pytest.mark.parametrize("metric", ["rmse", "rmse_masked", "rmse_display", "rel_mse"])
+def test_metric_names_a_recorded_error(write_config, metric):
+    assert load_study(write_config(minimal_config(metric=metric))).metric == metric
+
+
+@pytest.mark.parametrize(("metric", "shown"), [("mse", "'mse'"), ("", "''"),
+                                               (["rmse"], '["rmse"]'), (1, "1")])
+def test_unknown_metric_is_refused_naming_the_choices(write_config, metric, shown):
+    assert errors_of(write_config(minimal_config(metric=metric))) == [
+        f"metric: expected one of rmse, rmse_masked, rmse_display, rel_mse, got {shown}"]
 
 
 def test_all_errors_reported_at_once_with_key_paths(write_config):
