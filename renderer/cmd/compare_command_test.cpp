@@ -55,6 +55,8 @@ TEST_F(CompareCommandTest, PrintsHandComputedMetricsAsOneJsonLine) {
   //   rel MSE = (0.25 / (0 + 0.01) + 1 / (1 + 0.01)) / 6      = 4.331683...
   //   MAE     = (0.5 + 1) / 6                                 = 0.25
   //   mean error = (0.5 + 1) / 6                              = 0.25
+  //   display RMSE = sqrt(sRGB(0.5)^2 / 6), 2 and 1 both clamp = 0.300208...
+  //   masked RMSE: null, the reference has no emitter_fraction channel
   const std::string test = write("test.exr", {{0.5f, 0.0f, 0.0f}, {1.0f, 1.0f, 2.0f}});
   const std::string reference = write("reference.exr", {{0.0f, 0.0f, 0.0f}, {1.0f, 1.0f, 1.0f}});
   ASSERT_EQ(run({test, reference}), 0) << errors_.str();
@@ -63,11 +65,14 @@ TEST_F(CompareCommandTest, PrintsHandComputedMetricsAsOneJsonLine) {
   ASSERT_FALSE(line.empty());
   EXPECT_EQ(line.find('\n'), line.size() - 1) << "exactly one line: " << line;
   const nlohmann::json metrics = nlohmann::json::parse(line);
-  EXPECT_EQ(metrics.size(), 4u) << line;
+  EXPECT_EQ(metrics.size(), 7u) << line;
   EXPECT_NEAR(metrics.at("rmse").get<double>(), 0.45643546458763845, 1e-12);
   EXPECT_NEAR(metrics.at("rel_mse").get<double>(), 4.3316831683168315, 1e-12);
   EXPECT_DOUBLE_EQ(metrics.at("mae").get<double>(), 0.25);
   EXPECT_DOUBLE_EQ(metrics.at("mean_error").get<double>(), 0.25);
+  EXPECT_NEAR(metrics.at("rmse_display").get<double>(), 0.7353569830524495 / std::sqrt(6.0), 1e-7);
+  EXPECT_TRUE(metrics.at("rmse_masked").is_null());
+  EXPECT_TRUE(metrics.at("rmse_masked_pixels").is_null());
 }
 
 TEST_F(CompareCommandTest, IdenticalImagesHaveZeroError) {
