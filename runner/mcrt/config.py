@@ -11,7 +11,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 from .json_depth import nesting_depth_error
-from .measurements import slope_range_errors
+from .measurements import DEFAULT_RANKING_METRIC, RANKING_METRICS, slope_range_errors
 from .quoting import quote
 from .scene_bundle import SceneBundle, load_scene_bundle
 from .verdict import expectation_errors
@@ -28,11 +28,6 @@ RUNNER_OWNED = {"threads": "set by the runner (one thread per job)",
 MAX_SPP = 1048576
 DEFAULT_SEED_BASE = 1_000_000   # reference chunk seeds start here, far from study seeds
 NAME_PATTERN = re.compile(r"^[a-z0-9][a-z0-9._-]{0,63}$")
-# The error a study's ranking and expectations use (docs/config.md#metric), each a result
-# column (docs/schema.md). The default leaves out the pixels whose reference sees an emitter:
-# there whole-image error measures the light's anti-aliased outline, not the estimator.
-METRICS = ("rmse", "rmse_masked", "rmse_display", "rel_mse")
-DEFAULT_METRIC = "rmse_masked"
 
 
 class ConfigError(Exception):
@@ -68,7 +63,7 @@ class Study:
     algorithm_keys: list[str]
     scene: SceneBundle
     raw: dict = field(repr=False)
-    metric: str = DEFAULT_METRIC
+    metric: str = DEFAULT_RANKING_METRIC
 
 
 def _is_int(value) -> bool:
@@ -230,9 +225,10 @@ def _check_algorithm(algorithm, axes: dict, variants: list, errors: list[str]) -
 
 def _check_metric(metric, errors: list[str]) -> str:
     if metric is None:
-        return DEFAULT_METRIC
-    if metric not in METRICS:
-        errors.append(f"metric: expected one of {', '.join(METRICS)}, got {_describe(metric)}")
+        return DEFAULT_RANKING_METRIC
+    if metric not in RANKING_METRICS:
+        errors.append(f"metric: expected one of {', '.join(RANKING_METRICS)}, got "
+                      f"{_describe(metric)}")
     return metric
 
 

@@ -32,6 +32,11 @@ METRICS = {
     "mae": "mean absolute error",
 }
 DEFAULT_METRIC = "rmse"
+# What a render study's config may name as its `metric`, and the default (docs/config.md, "The
+# metric"): emitter-masked RMSE, since where the camera sees a light, whole-image RMSE measures
+# the light's outline.
+RANKING_METRICS = ("rmse", "rmse_masked", "rmse_display", "rel_mse")
+DEFAULT_RANKING_METRIC = "rmse_masked"
 # A metric's form with the reference's noise removed, used for fits when the study has it.
 NOISE_CORRECTED = {"rmse": "corrected_rmse"}
 # The reference's noise is "well below" a measured MSE when it is under this fraction of it.
@@ -182,8 +187,8 @@ def slope_range_errors(slope_range) -> list[str]:
 
 
 def ranking_metric(config: dict) -> str:
-    """The metric a study ranks and judges by: the config's `metric`, else whole-image RMSE."""
-    return config.get("metric") or DEFAULT_METRIC
+    """The metric a study ranks and judges by: the config's `metric`, else the default."""
+    return config.get("metric") or DEFAULT_RANKING_METRIC
 
 
 def standard_error(values: list[float]) -> float:
