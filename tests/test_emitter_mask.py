@@ -62,3 +62,8 @@ def test_a_study_records_masked_and_display_errors_against_a_merged_mask(mcrt):
     for rmse, rmse_masked, pixels, rmse_display in rows:
         assert pixels == int((~marked).sum()) < 16 * 16
         assert 0 < rmse_masked < rmse and 0 < rmse_display
+    # The light's outline is the reference's noisiest part too: its own variance over the
+    # unmarked pixels, what rmse_masked's noise correction subtracts, is well below the whole's.
+    noise, noise_masked = mcrt.rows("SELECT noise_variance, noise_variance_masked "
+                                    "FROM reference_images")[0]
+    assert 0 < noise_masked < 0.5 * noise

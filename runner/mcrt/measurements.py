@@ -27,6 +27,8 @@ METRICS = {
     "rmse": "whole-image RMSE against the reference (HDR, linear)",
     "corrected_rmse": "sqrt(max(0, RMSE² − the reference's own per-pixel variance))",
     "rmse_masked": "RMSE over the pixels whose reference does not see an emitter",
+    "corrected_rmse_masked": "sqrt(max(0, masked RMSE² − the reference's variance over the "
+                             "same pixels))",
     "rmse_display": "RMSE of the sRGB-encoded image clamped to [0, 1]",
     "rel_mse": "relative MSE, mean of (render − reference)² / (reference² + 0.01)",
     "mae": "mean absolute error",
@@ -38,7 +40,7 @@ DEFAULT_METRIC = "rmse"
 RANKING_METRICS = ("rmse", "rmse_masked", "rmse_display", "rel_mse")
 DEFAULT_RANKING_METRIC = "rmse_masked"
 # A metric's form with the reference's noise removed, used for fits when the study has it.
-NOISE_CORRECTED = {"rmse": "corrected_rmse"}
+NOISE_CORRECTED = {"rmse": "corrected_rmse", "rmse_masked": "corrected_rmse_masked"}
 # The reference's noise is "well below" a measured MSE when it is under this fraction of it.
 REFERENCE_NOISE_FRACTION = 0.1
 # Equal-time comparisons read each algorithm's fitted line at this many log-spaced times.
@@ -351,6 +353,10 @@ def _seed_result(row, keys: list[str], reference: Reference) -> SeedResult:
                if name in row.keys() and row[name] is not None}
     if row["corrected_mse"] is not None:
         metrics["corrected_rmse"] = math.sqrt(max(row["corrected_mse"], 0.0))
+    masked_noise = row["reference_noise_variance_masked"]
+    if row["rmse_masked"] is not None and masked_noise is not None:
+        metrics["corrected_rmse_masked"] = math.sqrt(max(row["rmse_masked"] ** 2 - masked_noise,
+                                                         0.0))
     mean_error = row["mean_error"]
     return SeedResult(row["algorithm"], _axis_values(keys, json.loads(row["job_json"]),
                                                       row["variant"]),

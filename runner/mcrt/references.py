@@ -14,6 +14,7 @@ rather than hides. max_depth, resolution, camera, background and the scene stay 
 from dataclasses import dataclass
 
 import numpy as np
+from scipy import ndimage
 
 from .canonical import digest, flatten, set_path
 from .config import ReferenceRecipe
@@ -58,17 +59,17 @@ def plan_reference(job: dict, scene_digest: str, recipe: ReferenceRecipe,
     return ReferencePlan(identity, image_key, recipe)
 
 
-def merge_chunks(chunks: list[np.ndarray], counts: list[int]) -> tuple[np.ndarray, float]:
+def merge_chunks(chunks: list[np.ndarray], counts: list[int]) -> tuple[np.ndarray, np.ndarray]:
     """Merges chunk means by sample count in double precision and estimates the merged image's
     own noise: with chunk means x_i of n_i samples each (Var x_i = s^2 / n_i), the unbiased
     per-pixel estimate is s^2 = sum n_i (x_i - x)^2 / (K - 1), and Var x = s^2 / N.
-    Returns (merged image, mean over pixels and channels of Var x)."""
+    Returns (merged image, Var x per pixel and channel)."""
     weights = np.asarray(counts, dtype=np.float64)
     stack = np.stack([chunk.astype(np.float64) for chunk in chunks])
     total = weights.sum()
     merged = np.tensordot(weights, stack, axes=1) / total
     spread = np.tensordot(weights, (stack - merged) ** 2, axes=1) / (len(chunks) - 1)
-    return merged, float((spread / total).mean())
+    return merged, spread / total
 
 
 def merge_emitter_fractions(fractions: list[np.ndarray | None],
@@ -80,3 +81,30 @@ def merge_emitter_fractions(fractions: list[np.ndarray | None],
         return None
     return np.average(np.stack(fractions).astype(np.float64), axis=0,
                       weights=np.asarray(counts, dtype=np.float64))
+
+
+def unmarked_pixels(emitter_fraction: np.ndarray) -> np.ndarray:
+    """The pixels the renderer's masked RMSE is over (docs/job.md, "The emitter mask"): those
+    whose emitter_fraction and whose 8 neighbours' are all 0."""
+    return ndimage.maximum_filter(emitter_fraction, size=3, mode="constant") <= 0
+
+
+@dataclass(frozen=True)
+class MergedReference:
+    image: np.ndarray                       # (height, width, 3), float64
+    emitter_fraction: np.ndarray | None     # (height, width); None: a chunk had none
+    noise_variance: float                   # mean over pixels and channels of Var x
+    # The same over the unmarked pixels only, the noise in rmse_masked: the light's outline is
+    # also the reference's noisiest part, so the whole-image mean overstates it there.
+    noise_variance_masked: float | None
+
+
+def merge_reference(images: list[np.ndarray], fractions: list[np.ndarray | None],
+                    counts: list[int]) -> MergedReference:
+    merged, variance = merge_chunks(images, counts)
+    emitter_fraction = merge_emitter_fractions(fractions, counts)
+    masked = None
+    if emitter_fraction is not None:
+        unmarked = unmarked_pixels(emitter_fraction)
+        masked = float(variance[unmarked].mean()) if unmarked.any() else None
+    return MergedReference(merged, emitter_fraction, float(variance.mean()), masked)

@@ -135,11 +135,13 @@ MIGRATIONS = [
     """,
     _relative_image_paths,
     # 3 -> 4: the renderer's emitter-masked and display-referred errors (docs/job.md#metrics);
-    # NULL for results recorded before, and rmse_masked also when the reference has no mask.
+    # NULL for results recorded before, and rmse_masked also when the reference has no mask;
+    # the reference's own variance over the same pixels, which rmse_masked's noise correction needs.
     """
     ALTER TABLE results ADD COLUMN rmse_masked REAL;
     ALTER TABLE results ADD COLUMN rmse_masked_pixels INTEGER;
     ALTER TABLE results ADD COLUMN rmse_display REAL;
+    ALTER TABLE reference_images ADD COLUMN noise_variance_masked REAL;
     """,
 ]
 SCHEMA_VERSION = len(MIGRATIONS)
@@ -418,12 +420,13 @@ class Store:
                        " updated_at = ? WHERE id = ?", (time.time(), job_id))
 
     def record_reference(self, reference_id: int, path: str, checksum: str,
-                         noise_variance: float, render_s: float) -> None:
+                         noise_variance: float, render_s: float,
+                         noise_variance_masked: float | None = None) -> None:
         with self.transaction() as db:
             db.execute("UPDATE reference_images SET path = ?, checksum = ?, noise_variance = ?, "
-                       "render_s = ?, merged_at = ? WHERE id = ?",
+                       "render_s = ?, merged_at = ?, noise_variance_masked = ? WHERE id = ?",
                        (self._stored(path), checksum, noise_variance, render_s, time.time(),
-                        reference_id))
+                        noise_variance_masked, reference_id))
 
     def forget_reference_image(self, reference_id: int) -> None:
         with self.transaction() as db:
@@ -475,7 +478,8 @@ class Store:
             "mcrt_located(r.image_path) AS image_path, "
             "json_extract(r.result_json, '$.metrics.mean_error') AS mean_error, j.job_json, "
             "j.pixels, mcrt_located(f.path) AS reference_path, "
-            "f.noise_variance AS reference_noise_variance "
+            "f.noise_variance AS reference_noise_variance, "
+            "f.noise_variance_masked AS reference_noise_variance_masked "
             "FROM study_jobs s JOIN studies t ON t.id = s.study_id "
             "JOIN jobs j ON j.id = s.job_id JOIN results r ON r.job_id = j.id "
             "JOIN reference_images f ON f.id = s.reference_id "

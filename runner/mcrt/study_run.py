@@ -18,7 +18,7 @@ from .canonical import file_checksum
 from .config import Study
 from .jobs import PlannedJob, expand_jobs, job_identity
 from .paths import ResultsFolder, ResultsUnwritable, publish_bytes
-from .references import ReferencePlan, merge_chunks, merge_emitter_fractions, plan_reference
+from .references import ReferencePlan, merge_reference, plan_reference
 from .store import Store, runner_token
 from .worker import RenderOutcome, RenderTask, run_render_task
 
@@ -239,15 +239,18 @@ class StudyRunner:
             print(f"mcrt: reference {identity} is incomplete (failed chunks); its jobs wait",
                   file=sys.stderr)
             return False
-        counts = [row["spp"] for row in rows]
-        merged, noise = merge_chunks([exr.read_rgb(row["image_path"]) for row in rows], counts)
-        fractions = merge_emitter_fractions(
-            [exr.read_channel(row["image_path"], "emitter_fraction") for row in rows], counts)
-        extra = {} if fractions is None else {"emitter_fraction": fractions}
+        merged = merge_reference(
+            [exr.read_rgb(row["image_path"]) for row in rows],
+            [exr.read_channel(row["image_path"], "emitter_fraction") for row in rows],
+            [row["spp"] for row in rows])
+        extra = {} if merged.emitter_fraction is None else {
+            "emitter_fraction": merged.emitter_fraction}
         path = self.folder.reference_path(identity)
-        publish_bytes(exr.encode_rgb(merged, extra), path)
-        self.store.record_reference(reference_id, str(path), file_checksum(path), noise,
-                                    sum(row["render_s"] or 0.0 for row in rows))
+        publish_bytes(exr.encode_rgb(merged.image, extra), path)
+        self.store.record_reference(reference_id, str(path), file_checksum(path),
+                                    merged.noise_variance,
+                                    sum(row["render_s"] or 0.0 for row in rows),
+                                    merged.noise_variance_masked)
         return True
 
     def _chunk_work(self, plan, reference: ReferencePlan, row) -> _Work:

@@ -4,7 +4,7 @@ import math
 
 import numpy as np
 
-from mcrt.references import merge_chunks, merge_emitter_fractions
+from mcrt.references import merge_chunks, merge_emitter_fractions, merge_reference
 
 
 def test_merge_is_the_sample_weighted_mean_in_double():
@@ -24,7 +24,7 @@ def test_noise_estimate_is_unbiased_within_four_standard_errors():
     rng = np.random.default_rng(20240607)
     sigma2, counts, shape = 0.3, [40, 40, 30, 30, 20, 20, 10, 10], (64, 64, 3)
     chunks = [rng.normal(0.5, math.sqrt(sigma2 / n), shape) for n in counts]
-    _, noise = merge_chunks(chunks, counts)
+    noise = merge_chunks(chunks, counts)[1].mean()
     truth = sigma2 / sum(counts)
     pixels = math.prod(shape)
     standard_error = truth * math.sqrt(2 / ((len(counts) - 1) * pixels))
@@ -33,7 +33,7 @@ def test_noise_estimate_is_unbiased_within_four_standard_errors():
 
 def test_identical_chunks_have_no_noise():
     chunk = np.full((2, 2, 3), 0.25)
-    assert merge_chunks([chunk, chunk], [4, 4])[1] == 0.0
+    assert (merge_chunks([chunk, chunk], [4, 4])[1] == 0.0).all()
 
 
 def test_emitter_fractions_merge_by_sample_count():
@@ -47,3 +47,18 @@ def test_emitter_fractions_merge_by_sample_count():
 
 def test_no_emitter_mask_when_a_chunk_has_none():
     assert merge_emitter_fractions([np.zeros((1, 1)), None], [1, 1]) is None
+
+
+def test_masked_noise_is_the_reference_variance_over_the_unmarked_pixels():
+    # 1x4 image, pixel 0 saw an emitter: pixels 0 and 1 are marked. Two chunks of 1 sample each
+    # differ by 2 at pixel 0 (the noisy light edge) and by 0.2 at pixel 3: per-pixel
+    # Var x = (x_1 - x_2)^2 / 4 (s^2 = d^2 / 2 over K - 1 = 1, over N = 2 samples).
+    first = np.zeros((1, 4, 3))
+    second = np.zeros((1, 4, 3))
+    second[0, 0], second[0, 3] = 2.0, 0.2
+    fraction = np.array([[0.5, 0.0, 0.0, 0.0]])
+    merged = merge_reference([first, second], [fraction, fraction], [1, 1])
+    np.testing.assert_allclose(merged.noise_variance, (1.0 + 0.01) / 4)
+    np.testing.assert_allclose(merged.noise_variance_masked, 0.01 / 2)
+    np.testing.assert_array_equal(merged.emitter_fraction, fraction)
+    assert merge_reference([first, second], [fraction, None], [1, 1]).noise_variance_masked is None
