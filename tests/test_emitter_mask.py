@@ -8,6 +8,8 @@ import subprocess
 import numpy as np
 from conftest import SCENES, tiny_study
 from mcrt import exr
+from mcrt.measurements import study_measurements
+from mcrt.store import Store
 from scipy import ndimage
 
 
@@ -67,3 +69,10 @@ def test_a_study_records_masked_and_display_errors_against_a_merged_mask(mcrt):
     noise, noise_masked = mcrt.rows("SELECT noise_variance, noise_variance_masked "
                                     "FROM reference_images")[0]
     assert 0 < noise_masked < 0.5 * noise
+    # The measurement model ranks by rmse_masked (the default) and corrects it by that variance.
+    measurements = study_measurements(Store(mcrt.db, read_only=True), "tiny")
+    assert measurements.metric == "rmse_masked"
+    assert measurements.fit_metric == "corrected_rmse_masked"
+    for result in measurements.seed_results:
+        assert np.isclose(result.metrics["corrected_rmse_masked"] ** 2,
+                          result.metrics["rmse_masked"] ** 2 - noise_masked)
