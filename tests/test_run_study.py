@@ -31,8 +31,8 @@ def test_run_records_every_job_and_a_rerun_renders_nothing(mcrt):
 def test_report_numbers_recomputed_from_raw_rows(mcrt):
     mcrt.run("run", mcrt.write_config(tiny_study()), "--no-plots")
     report = json.loads(mcrt.run("report", "tiny", "--format", "json").stdout)
-    raw = mcrt.rows("SELECT s.algorithm, s.spp, r.rmse, r.corrected_mse, r.render_s, s.seed "
-                    "FROM study_jobs s JOIN results r ON r.job_id = s.job_id")
+    raw = mcrt.rows("SELECT s.algorithm, s.spp, r.rmse, r.corrected_mse, r.render_s, s.seed, "
+                    "r.rmse_masked FROM study_jobs s JOIN results r ON r.job_id = s.job_id")
     assert len(report["rows"]) == 6
     for row in report["rows"]:
         members = [r for r in raw if r[0] == row["algorithm"] and r[1] == row["spp"]]
@@ -41,7 +41,9 @@ def test_report_numbers_recomputed_from_raw_rows(mcrt):
         assert math.isclose(row["rmse_mean"], statistics.fmean(rmse), rel_tol=1e-12)
         assert math.isclose(row["rmse_standard_error"],
                             statistics.stdev(rmse) / math.sqrt(2), rel_tol=1e-9)
-        mse, time_s = statistics.fmean(r * r for r in rmse), statistics.fmean(m[4] for m in members)
+        # Efficiency from the ranking metric, the default rmse_masked (docs/config.md).
+        mse = statistics.fmean(m[6] * m[6] for m in members)
+        time_s = statistics.fmean(m[4] for m in members)
         assert math.isclose(row["efficiency"], 1 / (mse * time_s), rel_tol=1e-9)
         corrected = statistics.fmean(math.sqrt(max(m[3], 0)) for m in members)
         assert math.isclose(row["corrected_rmse_mean"], corrected, rel_tol=1e-9)
