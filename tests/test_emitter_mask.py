@@ -55,7 +55,7 @@ def test_masked_rmse_leaves_out_the_lights_outline(renderer, tmp_path):
 def test_a_study_records_masked_and_display_errors_against_a_merged_mask(mcrt):
     config = mcrt.write_config(tiny_study(axes={"spp": [4]}, seeds=[0]))
     mcrt.run("run", config, "--jobs", "2")
-    reference_path = mcrt.scalar("SELECT path FROM reference_images")
+    reference_path = mcrt.db.parent / mcrt.scalar("SELECT path FROM reference_images")
     fraction = exr.read_channel(reference_path, "emitter_fraction")
     assert fraction is not None and ((fraction > 0) & (fraction < 1)).any()
     rows = mcrt.rows("SELECT r.rmse, r.rmse_masked, r.rmse_masked_pixels, r.rmse_display "

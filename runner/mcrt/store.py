@@ -33,6 +33,19 @@ def _relative_image_paths(db) -> None:
                "WHERE path IS NOT NULL")
 
 
+def _masked_and_display_errors(db) -> None:
+    """3 -> 4: the renderer's emitter-masked and display-referred errors (docs/job.md#metrics),
+    NULL in rows recorded before, and the reference's own variance over the unmarked pixels,
+    which rmse_masked's noise correction needs. Adds only the columns a table lacks, so a
+    database whose version was set back runs it again harmlessly."""
+    for table, column, kind in (("results", "rmse_masked", "REAL"),
+                                ("results", "rmse_masked_pixels", "INTEGER"),
+                                ("results", "rmse_display", "REAL"),
+                                ("reference_images", "noise_variance_masked", "REAL")):
+        if column not in {row[1] for row in db.execute(f"PRAGMA table_info({table})")}:
+            db.execute(f"ALTER TABLE {table} ADD COLUMN {column} {kind}")
+
+
 # MIGRATIONS[i] brings the schema from version i to i + 1: an SQL script, or a function of the
 # connection for what SQL cannot say. Append, never edit.
 MIGRATIONS = [
@@ -134,15 +147,7 @@ MIGRATIONS = [
       recorded_at REAL NOT NULL);
     """,
     _relative_image_paths,
-    # 3 -> 4: the renderer's emitter-masked and display-referred errors (docs/job.md#metrics);
-    # NULL for results recorded before, and rmse_masked also when the reference has no mask;
-    # the reference's own variance over the same pixels, which rmse_masked's noise correction needs.
-    """
-    ALTER TABLE results ADD COLUMN rmse_masked REAL;
-    ALTER TABLE results ADD COLUMN rmse_masked_pixels INTEGER;
-    ALTER TABLE results ADD COLUMN rmse_display REAL;
-    ALTER TABLE reference_images ADD COLUMN noise_variance_masked REAL;
-    """,
+    _masked_and_display_errors,
 ]
 SCHEMA_VERSION = len(MIGRATIONS)
 

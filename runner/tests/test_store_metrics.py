@@ -4,7 +4,7 @@ before they existed gains their columns when a runner opens it, its rows kept.""
 import json
 import sqlite3
 
-from mcrt.store import MIGRATIONS, SCHEMA_VERSION, Store
+from mcrt.store import MIGRATIONS, SCHEMA_VERSION, Store, _masked_and_display_errors
 
 RESULT = {"status": "ok", "metrics": {"rmse": 0.5, "rel_mse": 0.25, "mae": 0.125,
                                       "rmse_display": 0.0625, "rmse_masked": 0.03125,
@@ -35,8 +35,7 @@ def test_result_without_a_mask_leaves_the_masked_error_null(tmp_path):
 
 
 # The migration that added the columns; a database one version older has not run it.
-ADDED_AT = next(index for index, script in enumerate(MIGRATIONS)
-                if isinstance(script, str) and "rmse_masked" in script)
+ADDED_AT = MIGRATIONS.index(_masked_and_display_errors)
 
 
 def test_an_older_database_gains_the_columns_and_keeps_its_rows(tmp_path):
