@@ -84,16 +84,4 @@ Image Film::to_image(bool with_aovs) const {
   return image;
 }
 
-void Film::merge(const Film& other) {
-  if (other.width_ != width_ || other.height_ != height_) {
-    throw std::invalid_argument("cannot merge a " + size_text(other.width_, other.height_) +
-                                " film into a " + size_text(width_, height_) + " one");
-  }
-  for (size_t i = 0; i < pixels_.size(); ++i) {
-    pixels_[i].sum += other.pixels_[i].sum;
-    pixels_[i].sum_of_squares += other.pixels_[i].sum_of_squares;
-    pixels_[i].count += other.pixels_[i].count;
-  }
-}
-
 }  // namespace mcrt

@@ -1,19 +1,16 @@
 #pragma once
 // The film: per-pixel accumulation of radiance samples into the Monte Carlo estimate of the
-// pixel's value (the sample mean, chapter Eq. 15.1) and its error (the variance of that mean).
+// pixel's value (the sample mean, chapter Eq. 15.2) and its error (the variance of that mean).
 //
 // Each pixel keeps double sums of the samples, of their squares, and a count. From them:
 //   mean = S / n;  sample variance s^2 = (Q - S^2 / n) / (n - 1);  variance of the mean = s^2 / n.
-// Sums rather than Welford's running mean keep merge() a plain addition; in double the
-// cancellation in Q - S^2 / n only matters when s is below about 1e-8 of the mean, where the
-// result is clamped at 0.
+// Plain sums rather than Welford's running mean, which costs a division per sample: in double
+// the cancellation in Q - S^2 / n only matters when s is below about 1e-8 of the mean, where
+// the result is clamped at 0.
 //
 // Determinism contract: the render loop writes each pixel from one thread only and adds that
 // pixel's samples in sample-index order. Pixels share no state, so no locks are needed and the
-// sums, hence the image, are bit-identical at any thread count. merge() adds per-pixel sums:
-// merging the same films in the same order gives the same bits; merged results equal one film
-// fed every sample only up to floating-point rounding, since the additions are grouped
-// differently.
+// sums, hence the image, are bit-identical at any thread count.
 #include <cstddef>
 #include <cstdint>
 #include <vector>
@@ -48,10 +45,6 @@ class Film {
   // Channels R, G, B (the means, as float); with_aovs adds "variance.R", "variance.G",
   // "variance.B" (the variance of the mean) and "spp" (the sample count).
   Image to_image(bool with_aovs) const;
-
-  // Adds `other`'s per-pixel sums and counts to this film's. Throws std::invalid_argument if
-  // the sizes differ.
-  void merge(const Film& other);
 
  private:
   struct PixelSums {

@@ -77,37 +77,6 @@ TEST(Film, VarianceOfTheMeanEstimatesSigmaSquaredOverN) {
   }
 }
 
-TEST(Film, MergeEqualsOneFilmFedEverySample) {
-  constexpr int width = 4, height = 3, samples = 9, split = 4;
-  Film whole(width, height), first(width, height), second(width, height);
-  for (int y = 0; y < height; ++y) {
-    for (int x = 0; x < width; ++x) {
-      for (int i = 0; i < samples; ++i) {
-        const glm::dvec3 value = uniform_sample(x, y, i, width);
-        whole.add_sample(x, y, value);
-        (i < split ? first : second).add_sample(x, y, value);
-      }
-    }
-  }
-  first.merge(second);
-  for (int y = 0; y < height; ++y) {
-    for (int x = 0; x < width; ++x) {
-      const PixelStats merged = first.pixel_stats(x, y), expected = whole.pixel_stats(x, y);
-      EXPECT_EQ(merged.samples, samples);
-      for (int c = 0; c < 3; ++c) {
-        // Equal up to the rounding of differently grouped additions (see film.h).
-        EXPECT_NEAR(merged.mean[c], expected.mean[c], 1e-14);
-        EXPECT_NEAR(merged.variance_of_mean[c], expected.variance_of_mean[c], 1e-14);
-      }
-    }
-  }
-}
-
-TEST(Film, MergeRefusesAnotherSize) {
-  Film film(2, 2);
-  EXPECT_THROW(film.merge(Film(2, 3)), std::invalid_argument);
-}
-
 // Feeds every pixel `samples` samples, rows dealt round-robin to `threads` threads.
 Image render_rows(int threads, int width, int height, int samples) {
   Film film(width, height);

@@ -74,9 +74,7 @@ class EmbreeScene {
   void occluded(const Segment* segments, int count, bool* occluded) const;
 
   const TriangleRecord& triangle(uint32_t triangle) const { return triangles_[triangle]; }
-  const glm::vec3& normal(uint32_t triangle) const { return triangles_[triangle].normal; }
   double build_seconds() const { return build_seconds_; }
-  uint32_t triangle_count() const { return static_cast<uint32_t>(triangles_.size()); }
 
   // Appends every ray cast from now on to `log` (nullptr stops). Single-threaded use only.
   void record_rays(std::vector<RecordedRay>* log) { ray_log_ = log; }

@@ -25,20 +25,6 @@ class Pcg32 {
   // Uniform in [0, 1) with 32 random bits; never returns 1.
   double next_double() { return next_uint() * 0x1p-32; }
 
-  // Uniform integer in [0, bound), without modulo bias (Lemire's method).
-  uint32_t next_below(uint32_t bound) {
-    uint64_t product = static_cast<uint64_t>(next_uint()) * bound;
-    uint32_t low = static_cast<uint32_t>(product);
-    if (low < bound) {
-      const uint32_t threshold = (~bound + 1u) % bound;
-      while (low < threshold) {
-        product = static_cast<uint64_t>(next_uint()) * bound;
-        low = static_cast<uint32_t>(product);
-      }
-    }
-    return static_cast<uint32_t>(product >> 32);
-  }
-
  private:
   uint64_t state_;
   uint64_t increment_;
