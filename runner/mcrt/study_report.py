@@ -121,10 +121,13 @@ def _key_numbers(outcomes) -> str:
 
 
 def write_index(results: Path) -> Path:
-    """results/README.md: one line per written-up study (verdict, key numbers, links)."""
+    """results/README.md: one line per written-up study (verdict, key numbers, links), then the
+    sections written by hand below the table (from its first `## ` heading on), kept as they are."""
     results = Path(results)
+    path = results / "README.md"
     lines = ["# Results", "", "One line per study (`scripts/run-studies.sh` writes them; "
-             "docs/studies.md says how they are run and judged).", "",
+             "docs/studies.md says how they are run and judged; the sections below the table "
+             "are written by hand and kept).", "",
              "| study | verdict | key numbers | report | figure |",
              "| --- | --- | --- | --- | --- |"]
     for summary_path in sorted(results.glob("*/summary.json")):
@@ -134,6 +137,14 @@ def write_index(results: Path) -> Path:
         lines.append(f"| {summary['study']} | {summary['verdict']} | "
                      f"{_cell(summary['key_numbers'])} | "
                      f"[report]({folder}/report.md) | {figure} |")
-    path = results / "README.md"
-    path.write_text("\n".join(lines) + "\n")
+    path.write_text("\n".join(lines + _hand_written_sections(path)) + "\n")
     return path
+
+
+def _hand_written_sections(index: Path) -> list[str]:
+    """What follows the table in an existing index: its lines from the first `## ` heading on."""
+    if not index.is_file():
+        return []
+    lines = index.read_text().splitlines()
+    start = next((i for i, line in enumerate(lines) if line.startswith("## ")), len(lines))
+    return ["", *lines[start:]] if start < len(lines) else []
