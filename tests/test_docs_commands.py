@@ -300,6 +300,8 @@ def test_the_architecture_docs_name_every_module_and_folder():
     modules = sorted(path.name for path in (REPO_ROOT / "runner" / "mcrt").glob("*.py")
                      if path.name != "__init__.py")
     assert [name for name in modules if f"`{name}`" not in runner_doc] == []
+    named = set(re.findall(r"^\| `(\w+\.py)` \|", runner_doc, flags=re.M))
+    assert sorted(named - set(modules)) == [], "the table names modules that are gone"
     renderer_doc = (REPO_ROOT / "docs" / "architecture.md").read_text()
     folders = sorted(path.name for path in (REPO_ROOT / "renderer").iterdir() if path.is_dir())
     assert [name for name in folders if f"`{name}/`" not in renderer_doc] == []
