@@ -305,3 +305,12 @@ def test_the_architecture_docs_name_every_module_and_folder():
     renderer_doc = (REPO_ROOT / "docs" / "architecture.md").read_text()
     folders = sorted(path.name for path in (REPO_ROOT / "renderer").iterdir() if path.is_dir())
     assert [name for name in folders if f"`{name}/`" not in renderer_doc] == []
+
+
+def test_every_relative_link_of_the_docs_points_to_a_file():
+    missing = []
+    for doc in [*DOCS, REPO_ROOT / "results" / "README.md"]:
+        for target in re.findall(r"\]\(([^)#\s]+)(?:#[^)]*)?\)", doc.read_text()):
+            if not re.match(r"\w+:", target) and not (doc.parent / target).exists():
+                missing.append(f"{doc.relative_to(REPO_ROOT)}: {target}")
+    assert missing == []
