@@ -314,3 +314,20 @@ def test_every_relative_link_of_the_docs_points_to_a_file():
             if not re.match(r"\w+:", target) and not (doc.parent / target).exists():
                 missing.append(f"{doc.relative_to(REPO_ROOT)}: {target}")
     assert missing == []
+
+
+def _named_paths(token: str) -> list[str]:
+    """`a/b.h/.cpp` names a/b.h and a/b.cpp; anything else names itself."""
+    if "/." not in token:
+        return [token]
+    first, _, extension = token.rpartition("/.")
+    return [first, f"{first.rsplit('.', 1)[0]}.{extension}"]
+
+
+def test_every_source_path_the_docs_name_exists():
+    # Files are renamed and removed while the docs stand still; concepts.md is mostly paths.
+    source = r"`((?:renderer|runner|configs|scripts|tests|docs)/[\w./-]+)`"
+    missing = [f"{doc.name}: {path}" for doc in DOCS
+               for token in re.findall(source, doc.read_text())
+               for path in _named_paths(token) if not (REPO_ROOT / path).exists()]
+    assert missing == []
