@@ -29,7 +29,8 @@ becomes a Dask LocalCluster that this test starts on 127.0.0.1.
 
 What passes: exit code 0, something on stdout, no Python traceback on stderr. A deliberately
 failing example carries a trailing comment `# fails: ...`: it passes when it exits non-zero
-(exactly N with `# fails: exit N ...`) and says why on stderr, again without a traceback.
+(exactly N with `# fails: exit N ...`) and says why on stderr (containing the text in double
+quotes, if the comment quotes one), again without a traceback.
 """
 
 import json
@@ -51,6 +52,7 @@ COMMAND = re.compile(r"^(?:\$ )?((?:\.venv/bin/|build/bin/)?mcrt(?:-render)? .*)
 FENCE = re.compile(r"^\s*```\s*([\w-]*)")
 FAILS = re.compile(r"#\s*fails:(?P<why>.*)$")
 FAIL_CODE = re.compile(r"\bexit (\d+)")
+FAIL_MESSAGE = re.compile(r'"([^"]+)"')
 PLACEHOLDERS = {"JOB.json": "job.json", "CONFIG": "configs/default.json", "STUDY": "default",
                 "DIR": "out", "A.exr": "cornell.exr", "REF.exr": "reference.exr"}
 SCHEDULER = re.compile(r"--scheduler\s+\S+")
@@ -64,6 +66,7 @@ class DocCommand:
     text: str      # the command as bash gets it, continuation lines joined
     fails: bool    # a deliberately failing example (`# fails: ...`)
     exit_code: int | None  # with `# fails: exit N`, the code it must exit with
+    message: str | None    # with `# fails: ... "TEXT"`, what stderr must contain
 
     def __str__(self):
         return f"{self.doc}:{self.line}: {self.text}"
@@ -98,10 +101,12 @@ def extract_commands(markdown: str, doc: str) -> list[DocCommand]:
         else:
             pending = pending[:-1] + line if pending.endswith("\\") else pending + "\n" + line
         if _is_complete(pending):
-            failing = FAILS.search(pending)
-            code = FAIL_CODE.search(failing.group("why")) if failing else None
-            commands.append(DocCommand(doc, start, pending, failing is not None,
-                                       int(code.group(1)) if code else None))
+            why = FAILS.search(pending)
+            code = FAIL_CODE.search(why.group("why")) if why else None
+            message = FAIL_MESSAGE.search(why.group("why")) if why else None
+            commands.append(DocCommand(doc, start, pending, why is not None,
+                                       int(code.group(1)) if code else None,
+                                       message.group(1) if message else None))
             pending = None
     return commands
 
@@ -142,7 +147,7 @@ def test_extractor_reads_shell_blocks_only_and_joins_continued_lines():
         "  AS one\"",
         "build/bin/mcrt-render samples \\",
         "  --count 4",
-        "mcrt-render bad.json   # fails: exit 2, names the key",
+        "mcrt-render bad.json   # fails: exit 2, \"spp: expected\"",
         "```",
         "```json",
         "mcrt run not-a-command.json",
@@ -151,12 +156,12 @@ def test_extractor_reads_shell_blocks_only_and_joins_continued_lines():
         "mcrt-render --version   # fails: no",
         "```"])
     commands = extract_commands(markdown, "doc.md")
-    assert [(c.line, c.text, c.fails, c.exit_code) for c in commands] == [
-        (3, "mcrt plan a.json   # a comment", False, None),
-        (5, '.venv/bin/mcrt query "SELECT 1\n  AS one"', False, None),
-        (7, "build/bin/mcrt-render samples   --count 4", False, None),
-        (9, "mcrt-render bad.json   # fails: exit 2, names the key", True, 2),
-        (15, "mcrt-render --version   # fails: no", True, None)]
+    assert [(c.line, c.text, c.fails, c.exit_code, c.message) for c in commands] == [
+        (3, "mcrt plan a.json   # a comment", False, None, None),
+        (5, '.venv/bin/mcrt query "SELECT 1\n  AS one"', False, None, None),
+        (7, "build/bin/mcrt-render samples   --count 4", False, None, None),
+        (9, 'mcrt-render bad.json   # fails: exit 2, "spp: expected"', True, 2, "spp: expected"),
+        (15, "mcrt-render --version   # fails: no", True, None, None)]
 
 
 def test_placeholders_are_whole_words_and_scheduler_addresses_are_replaced():
@@ -266,6 +271,8 @@ def _problem(command: DocCommand, done: subprocess.CompletedProcess) -> str | No
             return "exit 0, but the doc marks it as failing"
         if command.exit_code is not None and done.returncode != command.exit_code:
             return f"exit {done.returncode}, the doc says exit {command.exit_code}"
+        if command.message is not None and command.message not in done.stderr:
+            return f"stderr lacks the doc's message {command.message!r}"
         return None if done.stderr.strip() else "failed without a word on stderr"
     if done.returncode != 0:
         return f"exit {done.returncode}"
