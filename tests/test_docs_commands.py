@@ -12,7 +12,8 @@ of the sandbox per document:
 - `mcrt` and `mcrt-render` are on PATH, and also at .venv/bin/mcrt and build/bin/mcrt-render:
   the runner under test and the real renderer. runner/ holds a copy of the runner under test,
   so that its defaults (results/mcrt.sqlite, build/bin/mcrt-render) are the sandbox's, never
-  the repository's.
+  the repository's, whether the runner takes them from its package's location or from the
+  working folder.
 - configs/ holds the repository's study configs, each shrunk to a tiny study (`shrink_study`:
   16x16 pixels, its first three spp values, its first two seeds, a 64-spp reference in 2 chunks;
   integration studies their first three counts, 2 trials, 2 seeds). configs/scenes/ holds the
@@ -44,8 +45,8 @@ from dataclasses import dataclass
 from pathlib import Path
 
 import pytest
-from mcrt.paths import REPO_ROOT
 
+REPO_ROOT = Path(__file__).resolve().parents[1]
 DOCS = [REPO_ROOT / "README.md", *sorted((REPO_ROOT / "docs").glob("*.md"))]
 SHELL_FENCES = {"", "sh", "bash", "shell", "console"}
 COMMAND = re.compile(r"^(?:\$ )?((?:\.venv/bin/|build/bin/)?mcrt(?:-render)? .*)$")
