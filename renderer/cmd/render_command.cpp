@@ -1,9 +1,8 @@
 #include "cmd/render_command.h"
 
+#include <algorithm>
 #include <chrono>
-#include <fstream>
 #include <iostream>
-#include <iterator>
 #include <thread>
 
 #include "cmd/memory_budget.h"
@@ -15,7 +14,6 @@
 #include "render/job.h"
 #include "render/renderer.h"
 #include "scene/gltf_loader.h"
-#include "util/json_depth.h"
 
 namespace mcrt {
 namespace {
@@ -23,24 +21,6 @@ namespace {
 using Clock = std::chrono::steady_clock;
 
 double seconds_since(Clock::time_point start) { return std::chrono::duration<double>(Clock::now() - start).count(); }
-
-nlohmann::json read_job_json(const std::string& source) {
-  std::string text;
-  if (source == "-") {
-    text.assign(std::istreambuf_iterator<char>(std::cin), std::istreambuf_iterator<char>());
-  } else {
-    std::ifstream file(source, std::ios::binary);
-    if (!file) throw InputError(source, "cannot read the job file");
-    text.assign(std::istreambuf_iterator<char>(file), std::istreambuf_iterator<char>());
-  }
-  const std::string where = source == "-" ? "stdin" : source;
-  require_nesting_at_most(text, kMaxJobNesting, where);
-  try {
-    return nlohmann::json::parse(text);
-  } catch (const nlohmann::json::parse_error& error) {
-    throw InputError(where, std::string("invalid JSON: ") + error.what());
-  }
-}
 
 // Everything that can be checked before rendering: the job, the scene, the camera, the reference.
 struct PreparedJob {
@@ -73,6 +53,17 @@ PreparedJob prepare(const std::string& source) {
   return prepared;
 }
 
+// The loader's warnings, and one for a scene without an emitter: not an error (the background
+// may light it), but under a black one every image is black; the runner refuses that unless
+// the study allows it (docs/config.md).
+std::vector<std::string> scene_warnings(const SceneData& scene) {
+  std::vector<std::string> warnings = scene.warnings;
+  const bool lit = std::any_of(scene.triangle_material.begin(), scene.triangle_material.end(),
+                               [&](uint32_t m) { return scene.materials[m].is_emissive(); });
+  if (!lit) warnings.push_back("no emitter: no triangle has an emissive material");
+  return warnings;
+}
+
 nlohmann::json path_or_null(const std::optional<std::filesystem::path>& path) {
   return path ? nlohmann::json(path->string()) : nlohmann::json();
 }
@@ -89,7 +80,7 @@ int render_command(const std::vector<std::string>& args) {
     const PreparedJob prepared = prepare(args[0]);  // every input check, before any rendering
     const Job& job = prepared.job;
     Renderer renderer(job, prepared.scene);
-    std::vector<std::string> warnings = prepared.scene.warnings;
+    std::vector<std::string> warnings = scene_warnings(prepared.scene);
     warnings.insert(warnings.end(), renderer.lights().warnings().begin(), renderer.lights().warnings().end());
     for (const std::string& warning : warnings) std::cerr << "mcrt-render: warning: " << warning << "\n";
     const unsigned threads = job.threads ? job.threads : std::max(1u, std::thread::hardware_concurrency());

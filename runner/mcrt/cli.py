@@ -1,17 +1,27 @@
-"""The `mcrt` command: plan, run, report, plot, query (docs/config.md has examples)."""
+"""The `mcrt` command: plan, run, report, plot, write-up, studies, query (each --help ends with
+an example; docs/config.md and docs/schema.md have more)."""
 
 import argparse
+import csv
+import json
 import os
 import sqlite3
 import sys
 from pathlib import Path
 
-from .config import ConfigError, load_study
+from . import __version__
+from .canonical import canonical_json, renderer_canonicalizer
+from .config import ConfigError, IntegrationStudy, expectation_errors, load_study
 from .executors import DEFAULT_WORKER_WAIT_S
-from .integrate_study import is_integration_config
-from .paths import (DEFAULT_DB, ResultsFolder, ResultsUnwritable, find_renderer, renderer_version,
-                    report_files_unwritable)
-from .verdict import expectation_errors
+from .paths import (
+    DEFAULT_DB,
+    RENDERER_HELP,
+    ResultsFolder,
+    ResultsUnwritable,
+    find_renderer,
+    renderer_version,
+    report_files_unwritable,
+)
 
 EXIT_BAD_INPUT = 2
 EXIT_INTERRUPTED = 130   # 128 + SIGINT, as a shell reports Ctrl-C
@@ -31,10 +41,13 @@ def _load_plan(args):
         _fail(args.config, error.errors)
     except FileNotFoundError as error:
         _fail("renderer", [str(error)])
-    plan = plan_study(study, renderer_version(renderer))
+    plan = plan_study(study, renderer_version(renderer), renderer_canonicalizer(str(renderer)))
     labels = sorted({planned.algorithm for planned, _, _ in plan.jobs})
     errors = expectation_errors(study.raw.get("expectations"), labels)
-    errors += check_jobs_with_renderer(plan, str(renderer), args.jobs or os.cpu_count() or 1)
+    check = check_jobs_with_renderer(plan, str(renderer), args.jobs or os.cpu_count() or 1)
+    for warning in check.warnings:   # the scene's: what the renderer ignored or repaired
+        print(f"warning: base_job.scene: {warning}", file=sys.stderr)
+    errors += check.errors
     if errors:
         _fail(args.config, errors)
     from .memory_estimate import memory_warnings
@@ -61,40 +74,6 @@ def _open_store(args, read_only=False):
         _fail("--db", [f"{args.db}: {error}"])
 
 
-def command_integrate(args, run: bool):
-    """plan/run of an integration study (`"kind": "integrate"`, docs/studies.md)."""
-    import json
-
-    from .executors import make_executor
-    from .integrate_study import parse_integration_study, renderer_errors, run_integration_study
-
-    try:
-        renderer = find_renderer(args.renderer)
-    except FileNotFoundError as error:
-        _fail("renderer", [str(error)])
-    study, errors = parse_integration_study(json.loads(Path(args.config).read_text()),
-                                            Path(args.config).resolve())
-    errors = errors or renderer_errors(study, str(renderer))
-    if errors:
-        _fail(args.config, errors)
-    store = _open_store(args)
-    version = renderer_version(renderer)
-    done = {row["identity"] for row in store.query("SELECT identity FROM integration_results")}
-    left = sum(point.identity(version) not in done for point in study.points)
-    print(f"study {study.name}: {len(study.points)} integrations, {left} to run")
-    if not run:
-        return 0
-    executor = make_executor(getattr(args, "executor", "local"), args.jobs,
-                             getattr(args, "scheduler", None))
-    try:
-        failures = run_integration_study(store, study, str(renderer), version, executor)
-    finally:
-        executor.close()
-    for failure in failures:
-        print(f"failed: {failure}", file=sys.stderr)
-    return 1 if failures else 0
-
-
 def command_write_up(args):
     from .study_report import write_index, write_study_report
 
@@ -107,22 +86,24 @@ def command_write_up(args):
     for study in args.studies:
         if store.study_id(study) is None:
             _fail("STUDY", [f"no study named {study!r} in {args.db}"])
-    with report_files_unwritable(args.db, args.results):
+    results = args.results or ResultsFolder(args.db).root
+    with report_files_unwritable(args.db, results):
         for study in args.studies:
             command = f"scripts/run-studies.sh {study}"
-            print(write_study_report(store, study, args.results / study, version, command,
+            print(write_study_report(store, study, results / study, version, command,
                                      renderer))
-        print(write_index(args.results))
+        print(write_index(results))
 
 
 def command_plan(args):
-    from .study_run import format_seconds, summarize_plan, write_plan
+    from .study_run import format_seconds, summarize_plan
 
-    if is_integration_config(args.config):
-        return command_integrate(args, run=False)
     plan, _ = _load_plan(args)
-    store = _open_store(args)
-    write_plan(store, plan)
+    # Reads only: `mcrt plan` changes nothing on disk (`mcrt run` records the plan).
+    store = _open_store(args, read_only=True) if Path(args.db).exists() else None
+    clash = store and _name_clash(store, plan.study)
+    if clash:
+        print(f"note: {clash}; `mcrt run` needs --replace", file=sys.stderr)
     workers = args.jobs or os.cpu_count() or 1
     summary = summarize_plan(store, plan, workers)
     basis = "from stored timings" if summary.estimate_measured else "assumed rate, no timings yet"
@@ -134,15 +115,51 @@ def command_plan(args):
     print(f"estimated time on {workers} workers: {format_seconds(summary.estimated_s)} ({basis})")
 
 
+def _name_clash(store, study) -> str | None:
+    """Why the study's name is taken, or None: a stored study of that name with another config."""
+    if store.study_id(study.name) is None:
+        return None
+    stored = store.study_config(study.name)
+    if canonical_json(stored) == canonical_json(study.raw):
+        return None
+    return f"name: a study named {study.name!r} with a different config is in the database"
+
+
+def command_studies(args):
+    from .studies import study_states
+
+    if args.action == "remove":
+        if not args.name:
+            _fail("studies remove", ["expected the NAME of the study to remove"])
+        store = _open_store(args)
+        if store.study_id(args.name) is None:
+            _fail("NAME", [f"no study named {args.name!r} in {args.db}"])
+        removed = store.remove_study(args.name)
+        print(f"removed study {args.name} ({removed} job links); its rendered results stay in "
+              f"{args.db}, reused by any study with the same jobs")
+        return
+    store = _open_store(args, read_only=True)
+    states = study_states(store)
+    rows = [["study", "kind", "done", "failed", "verdict"]] + [
+        [state.name, state.kind, f"{state.done}/{state.total}", str(state.failed), state.verdict]
+        for state in states]
+    widths = [max(len(row[i]) for row in rows) for i in range(len(rows[0]))]
+    for row in rows:
+        print("  ".join(value.ljust(width) for value, width in zip(row, widths, strict=True))
+              .rstrip())
+
+
 def command_run(args):
     from .executors import make_executor
     from .report import FORMATS, build_report, format_verdict
     from .study_run import RunOptions, StudyRunner, write_plan
 
-    if is_integration_config(args.config):
-        return command_integrate(args, run=True)
     plan, renderer = _load_plan(args)
     store = _open_store(args)
+    clash = _name_clash(store, plan.study)
+    if clash and not args.replace:
+        _fail(args.config, [clash + "; pass --replace to replace it (its rendered results stay "
+                            "and are reused), or give this config another name"])
     write_plan(store, plan)
     try:
         executor = make_executor(args.executor, args.jobs, args.scheduler, args.worker_wait)
@@ -151,14 +168,42 @@ def command_run(args):
     options = RunOptions(str(renderer), args.retry, args.timeout, progress=not args.quiet)
     try:
         StudyRunner(store, ResultsFolder(args.db), executor, options).run(plan)
+    except KeyboardInterrupt:
+        # Every finished job is recorded; the ones in hand are claimed by a process that is
+        # gone, so the rerun takes them at once.
+        counts = store.study_status_counts(plan.study.name)
+        print(f"\ninterrupted: {counts.get('done', 0)} of {sum(counts.values())} done; rerun to "
+              f"resume", file=sys.stderr)
+        return EXIT_INTERRUPTED
     finally:
         executor.close()
-    report = build_report(store, plan.study.name)
-    print(FORMATS["md"](report))
-    with report_files_unwritable(args.db, ResultsFolder(args.db).root):
-        _write_run_outputs(args, store, report)
-    print(format_verdict(report), end="")
     counts = store.study_status_counts(plan.study.name)
+    if isinstance(plan.study, IntegrationStudy):   # its tables and plots are `mcrt write-up`'s
+        print(f"study {plan.study.name}: {counts.get('done', 0)} of {sum(counts.values())} "
+              f"integrations done")
+    else:
+        report = build_report(store, plan.study.name)
+        print(FORMATS["md"](report))
+        with report_files_unwritable(args.db, ResultsFolder(args.db).root):
+            _write_run_outputs(args, store, report)
+        print(format_verdict(report), end="")
+    return _print_failures(store, plan.study.name)
+
+
+def _print_failures(store, study: str) -> int:
+    """Last, where the user looks: each failed job and reference chunk with its reason, and
+    how to try them again. Returns the exit code of the run."""
+    failures = [f"{row['algorithm']} spp={row['spp']} seed={row['seed']}: {row['error']}"
+                for row in store.study_failures(study)]
+    failures += [f"reference {row['identity']} chunk {row['chunk_index']}: {row['error']} "
+                 f"(its {row['waiting']} jobs wait for it)" for row in store.failed_chunks(study)]
+    for failure in failures:
+        print(f"failed: {failure}", file=sys.stderr)
+    if failures:
+        print(f"mcrt: {len(failures)} failed; fix the cause, then `mcrt run CONFIG --retry` tries "
+              f"them again (details: mcrt query \"SELECT identity, error, stderr FROM jobs WHERE "
+              f"status = 'failed'\")", file=sys.stderr)
+    counts = store.study_status_counts(study)
     return 0 if set(counts) == {"done"} else 1
 
 
@@ -207,8 +252,11 @@ def command_plot(args):
     store = _open_store(args, read_only=True)
     if store.study_id(args.study) is None:
         _fail("STUDY", [f"no study named {args.study!r} in {args.db}"])
-    with report_files_unwritable(args.db, Path(args.output)):
-        for path in plot_study(store, study_measurements(store, args.study), Path(args.output)):
+    # As `report --html` and `run`: beside the database unless -o says where.
+    folder = Path(args.output) if args.output else ResultsFolder(args.db).inside("plots",
+                                                                               args.study)
+    with report_files_unwritable(args.db, folder):
+        for path in plot_study(store, study_measurements(store, args.study), folder):
             print(path)
 
 
@@ -219,44 +267,95 @@ def command_query(args):
     try:
         with store.limited(args.timeout):
             cursor = store.cursor(args.sql, args.parameters)
+            header = [column[0] for column in cursor.description or []]
             fetched = cursor.fetchmany(args.max_rows + 1)
     except QueryStopped as stop:
         print(f"mcrt query: {stop}; no rows shown", file=sys.stderr)
         return EXIT_INTERRUPTED if stop.interrupted else 1
     except sqlite3.Error as error:
         _fail("SQL", [str(error)])
-    header = [column[0] for column in cursor.description or []]
-    rows = [["" if value is None else str(value) for value in row]
-            for row in fetched[:args.max_rows]]
-    widths = [max([len(name)] + [len(row[i]) for row in rows]) for i, name in enumerate(header)]
-    print("  ".join(name.ljust(width) for name, width in zip(header, widths, strict=True)))
-    for row in rows:
-        print("  ".join(value.ljust(width) for value, width in zip(row, widths, strict=True)))
+    rows = fetched[:args.max_rows]
+    if args.format == "json":
+        for row in rows:
+            print(json.dumps(dict(zip(header, row, strict=True))))
+    elif args.format == "csv":
+        writer = csv.writer(sys.stdout, lineterminator="\n")
+        writer.writerow(header)
+        writer.writerows(rows)
+    else:
+        texts = [["" if value is None else str(value) for value in row] for row in rows]
+        widths = [max([len(name)] + [len(row[i]) for row in texts])
+                  for i, name in enumerate(header)]
+        for line in [header, *texts]:
+            print("  ".join(value.ljust(width) for value, width in zip(line, widths, strict=True)))
     if len(fetched) > args.max_rows:
+        sys.stdout.flush()
         print(f"mcrt query: output truncated to the first {args.max_rows} rows (--max-rows)",
               file=sys.stderr)
+    return 0
+
+
+def _version(renderer_option: str | None) -> str:
+    """This runner's version and the renderer's, which every job records: they are released
+    together (CMakeLists.txt's project() and mcrt/__init__.py), so a mismatch is named."""
+    try:
+        renderer = find_renderer(renderer_option)
+        found = renderer_version(renderer)
+    except (FileNotFoundError, RuntimeError) as error:
+        return f"mcrt {__version__}; no renderer: {error}"
+    note = "" if found == __version__ else f" (differs from mcrt {__version__}: rebuild one)"
+    return f"mcrt {__version__}; mcrt-render {found} at {renderer}{note}"
+
+
+class _VersionAction(argparse.Action):
+    def __init__(self, option_strings, dest, **kwargs):
+        super().__init__(option_strings, dest, nargs=0, help="print the versions and exit")
+
+    def __call__(self, parser, namespace, values, option_string=None):
+        print(_version(None))
+        parser.exit()
+
+
+# Each command's example, shown at the end of its --help.
+EXAMPLES = {
+    "plan": "mcrt plan configs/default.json          # jobs, what is done, estimated time",
+    "run": "mcrt run configs/default.json --jobs 2 --timeout 600",
+    "report": "mcrt report default --format csv > default.csv\n  mcrt report default --html",
+    "plot": "mcrt plot default                       # results/plots/default/*.png",
+    "write-up": "mcrt write-up default --results results",
+    "studies": "mcrt studies\n  mcrt studies remove old-try",
+    "query": "mcrt query \"SELECT algorithm, spp, AVG(rmse) FROM study_results WHERE study = ? "
+             "GROUP BY 1, 2\" default --format csv",
+}
 
 
 def _parser():
     parser = argparse.ArgumentParser(prog="mcrt", description=__doc__)
+    parser.add_argument("--version", action=_VersionAction)
     commands = parser.add_subparsers(dest="command", required=True)
+
+    def command(name: str, help_text: str):
+        return commands.add_parser(name, help=help_text, description=help_text,
+                                   epilog=f"example:\n  {EXAMPLES[name]}",
+                                   formatter_class=argparse.RawDescriptionHelpFormatter)
 
     def with_db(command):
         command.add_argument("--db", type=Path, default=DEFAULT_DB,
-                             help=f"SQLite database (default {DEFAULT_DB})")
+                             help=f"SQLite database (default {DEFAULT_DB}, in the working folder)")
         return command
 
     def with_config(command):
         command.add_argument("config", help="study config (JSON, docs/config.md)")
-        command.add_argument("--renderer", help="mcrt-render (default $MCRT_RENDER, then "
-                                                "build/bin/mcrt-render)")
+        command.add_argument("--renderer", help=RENDERER_HELP)
         command.add_argument("--jobs", type=int, help="parallel jobs (default: all cores)")
         return with_db(command)
 
-    plan = with_config(commands.add_parser("plan", help="job count, done count, time estimate"))
+    plan = with_config(command("plan", "job count, done count, time estimate; writes nothing"))
     plan.set_defaults(handler=command_plan)
-    run = with_config(commands.add_parser("run", help="render what is not done yet"))
+    run = with_config(command("run", "render what is not done yet"))
     run.add_argument("--retry", action="store_true", help="rerun failed jobs too")
+    run.add_argument("--replace", action="store_true",
+                     help="replace a stored study of the same name that has another config")
     run.add_argument("--timeout", type=float, help="seconds per job before it is killed")
     run.add_argument("--executor", choices=["local", "dask"], default="local")
     run.add_argument("--scheduler", help="Dask scheduler address, tcp://HOST:PORT")
@@ -267,30 +366,38 @@ def _parser():
                      help="skip the study page (results/html/STUDY/index.html)")
     run.add_argument("--quiet", action="store_true", help="no progress bar")
     run.set_defaults(handler=command_run)
-    report = with_db(commands.add_parser("report", help="the study's table from the store"))
+    report = with_db(command("report", "the study's table from the store"))
     report.add_argument("study")
     report.add_argument("--format", choices=["md", "csv", "json"], default="md")
     report.add_argument("--per-seed", action="store_true", help="one row per finished job")
     report.add_argument("--html", action="store_true",
                         help="write the self-contained study page (docs/html-report.md)")
     report.add_argument("-o", "--output", help="folder for --html (default "
-                                               "results/html/STUDY beside the database)")
+                                               "html/STUDY beside the database)")
     report.add_argument("--all-seeds", action="store_true",
                         help="with --html: every seed in the viewer, not only the lowest")
     report.set_defaults(handler=command_report)
-    plot = with_db(commands.add_parser("plot", help="PNG figures of a study"))
+    plot = with_db(command("plot", "PNG figures of a study"))
     plot.add_argument("study")
-    plot.add_argument("-o", "--output", required=True, help="folder for the PNGs")
+    plot.add_argument("-o", "--output",
+                      help="folder for the PNGs (default plots/STUDY beside the database)")
     plot.set_defaults(handler=command_plot)
-    write_up = with_db(commands.add_parser(
-        "write-up", help="results/STUDY/report.md with verdict and plots, and results/README.md"))
+    write_up = with_db(command(
+        "write-up", "results/STUDY/report.md with verdict and plots, and results/README.md"))
     write_up.add_argument("studies", nargs="+", metavar="STUDY")
-    write_up.add_argument("--results", type=Path, default=DEFAULT_DB.parent,
-                          help="folder of the write-ups (default: the repository's results/)")
+    write_up.add_argument("--results", type=Path,
+                          help="folder of the write-ups (default: the database's folder)")
     write_up.add_argument("--renderer", help="mcrt-render whose version the write-up names")
     write_up.set_defaults(handler=command_write_up)
-    query = with_db(commands.add_parser("query", help="read-only SQL, parameters bound"))
+    studies = with_db(command(
+        "studies", "the studies in the database: jobs done, failed, verdict; or remove one"))
+    studies.add_argument("action", nargs="?", choices=["list", "remove"], default="list")
+    studies.add_argument("name", nargs="?", help="with remove: the study to remove")
+    studies.set_defaults(handler=command_studies)
+    query = with_db(command("query", "read-only SQL, parameters bound (docs/schema.md)"))
     query.add_argument("sql")
+    query.add_argument("--format", choices=["table", "csv", "json"], default="table",
+                       help="aligned columns, CSV with a header, or one JSON object per row")
     query.add_argument("parameters", nargs="*", help="values for the ? placeholders")
     query.add_argument("--timeout", type=float, default=QUERY_TIMEOUT_S,
                        help="seconds before the query is stopped (default %(default)g)")
@@ -309,9 +416,19 @@ def main(argv=None) -> int:
     if getattr(args, "max_rows", 1) < 1:
         _fail("--max-rows", [f"expected an integer >= 1, got {args.max_rows}"])
     try:
-        return args.handler(args) or 0
+        code = args.handler(args) or 0
+        sys.stdout.flush()   # here, so a closed pipe is caught below and not at exit
+        return code
     except ResultsUnwritable as error:   # a full or read-only results folder: nothing is lost
         print(f"mcrt: {error}", file=sys.stderr)
+        return 1
+    except KeyboardInterrupt:   # Ctrl-C before a run started (planning, checking, a report)
+        print("\nmcrt: interrupted", file=sys.stderr)
+        return EXIT_INTERRUPTED
+    except BrokenPipeError:
+        # `mcrt query ... | head`: the reader has what it wanted. Python would print a traceback
+        # flushing stdout at exit; point stdout at /dev/null instead (Python docs, SIGPIPE).
+        os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
         return 1
 
 

@@ -1,12 +1,15 @@
 """Job keys checked by the one place that owns them: the renderer. Each distinct job of a study
 (seeds aside) and each reference recipe is rendered once at 1x1 pixel; the renderer's input
-errors name a job key path, which is mapped back to the config key that set it. This costs a
-few milliseconds per job and means the runner never restates the renderer's rules."""
+errors name a job key path, which is mapped back to the config key that set it. An integration
+study runs one tiny `integrate` per integrand and per sampler. This costs a few milliseconds per
+job and means the runner never restates the renderer's rules."""
 
 import concurrent.futures
 import json
-import sys
+from dataclasses import dataclass
 
+from .config import IntegrationStudy
+from .integrate_study import IntegrationTask, run_integration_task
 from .jobs import config_key_path
 from .quoting import short
 from .study_run import PlannedStudy
@@ -44,11 +47,10 @@ def _without(job: dict, dotted: str) -> dict | None:
     return copy
 
 
-def _probe_errors(job: dict, provenance: dict, scene, renderer: str) -> tuple[list[str], list[str]]:
-    """(errors, warnings). The renderer stops at a job's first bad key; to list them all, the
-    bad key is dropped and the job tried again until it passes or the error is not a droppable
-    key. The warnings are those of the render that passed (what the scene loses, e.g. a light
-    too small for float)."""
+def _probe(job: dict, provenance: dict, scene, renderer: str) -> tuple[list[str], list[str]]:
+    """(errors, the scene's warnings). The renderer stops at a job's first bad key; to list them
+    all, the bad key is dropped and the job tried again until it passes or the error is not a
+    droppable key."""
     errors = []
     probe = {key: value for key, value in job.items() if key != "scene"}
     probe["resolution"] = CHECK_RESOLUTION
@@ -73,12 +75,53 @@ def _probe_errors(job: dict, provenance: dict, scene, renderer: str) -> tuple[li
     return errors, []
 
 
-def check_jobs_with_renderer(plan: PlannedStudy, renderer: str, workers: int) -> list[str]:
-    """Errors as "config.key.path: message", each once, in the order of the jobs. The
-    renderer's warnings are printed to stderr, each once."""
+NO_EMITTER = "no emitter"   # how the renderer's warning starts (renderer/cmd/render_command.cpp)
+
+
+def _unlit_errors(plan: PlannedStudy, warnings: list[str]) -> list[str]:
+    """A scene without an emitter under a black background renders black images only: refused
+    unless the config says `"allow_unlit": true`."""
+    if plan.study.raw.get("allow_unlit") or not any(w.startswith(NO_EMITTER) for w in warnings):
+        return []
+    for planned, _, _ in plan.jobs:
+        if not any(planned.job.get("background") or [0]):
+            where = config_key_path(planned.provenance, "background")
+            return [f"{where}: the scene has no emitter and the background is black, so every "
+                    f"image would be black; set a background, add an emissive material, or set "
+                    f"\"allow_unlit\": true in the config"]
+    return []
+
+
+@dataclass
+class JobCheck:
+    errors: list[str]     # "config.key.path: message", each once, in the order of the jobs
+    warnings: list[str]   # the scene's, from the renderer, each once
+
+
+def _integration_errors(study: IntegrationStudy, renderer: str) -> list[str]:
+    """One run of 1 point and 2 trials per integrand and per sampler: the renderer's own message
+    on a bad name, mapped to the config key that named it."""
+    first = {"integrand": study.integrands[0], "sampler": study.samplers[0], "count": 1,
+             "trials": 2, "seed": 0}
+    probes = [(f"integrands[{i}]", dict(first, integrand=name))
+              for i, name in enumerate(study.integrands)]
+    probes += [(f"samplers[{i}]", dict(first, sampler=sampler))
+               for i, sampler in enumerate(study.samplers)]
+    errors = []
+    for where, job in probes:
+        outcome = run_integration_task(IntegrationTask(0, job, renderer, 60))
+        if outcome.exit_code != 0:
+            message = outcome.stderr.strip().splitlines()[-1:] or [outcome.failure_message()]
+            errors.append(f"{where}: {message[0].removeprefix('mcrt-render: ')}")
+    return errors
+
+
+def check_jobs_with_renderer(plan: PlannedStudy, renderer: str, workers: int) -> JobCheck:
+    if isinstance(plan.study, IntegrationStudy):
+        return JobCheck(_integration_errors(plan.study, renderer), [])
     probes = list(_probe_jobs(plan))
     with concurrent.futures.ThreadPoolExecutor(max_workers=workers) as pool:
-        found = list(pool.map(lambda probe: _probe_errors(*probe, plan.study.scene, renderer), probes))
-    for warning in dict.fromkeys(warning for _, warnings in found for warning in warnings):
-        print(f"mcrt: warning: base_job.scene: {warning}", file=sys.stderr)
-    return list(dict.fromkeys(error for errors, _ in found for error in errors))
+        found = list(pool.map(lambda probe: _probe(*probe, plan.study.scene, renderer), probes))
+    errors = list(dict.fromkeys(error for errors, _ in found for error in errors))
+    warnings = list(dict.fromkeys(warning for _, warnings in found for warning in warnings))
+    return JobCheck(errors + _unlit_errors(plan, warnings), warnings)

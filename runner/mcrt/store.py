@@ -34,7 +34,7 @@ def _relative_image_paths(db) -> None:
 
 
 def _masked_and_display_errors(db) -> None:
-    """3 -> 4: the renderer's emitter-masked and display-referred errors (docs/job.md#metrics),
+    """4 -> 5: the renderer's emitter-masked and display-referred errors (docs/job.md#metrics),
     NULL in rows recorded before, and the reference's own variance over the unmarked pixels,
     which rmse_masked's noise correction needs. Adds only the columns a table lacks, so a
     database whose version was set back runs it again harmlessly."""
@@ -147,7 +147,98 @@ MIGRATIONS = [
       recorded_at REAL NOT NULL);
     """,
     _relative_image_paths,
+    # 3 -> 4: one pipeline. An integration point is a job of kind 'integration' (claims,
+    # timeouts, retries, the version check), linked to its study without a reference; its
+    # result row is keyed by the job. Rows of the old integration_results become done jobs.
+    """
+    CREATE TABLE jobs_new (
+      id INTEGER PRIMARY KEY,
+      identity TEXT NOT NULL UNIQUE,
+      kind TEXT NOT NULL CHECK (kind IN ('study', 'reference_chunk', 'integration')),
+      job_json TEXT NOT NULL,
+      renderer_version TEXT NOT NULL,
+      scene_digest TEXT NOT NULL,
+      spp INTEGER NOT NULL,
+      pixels INTEGER NOT NULL,
+      status TEXT NOT NULL DEFAULT 'pending'
+        CHECK (status IN ('pending', 'running', 'done', 'failed')),
+      claimed_by TEXT,
+      lease_until REAL,
+      attempts INTEGER NOT NULL DEFAULT 0,
+      exit_code INTEGER,
+      error TEXT,
+      stderr TEXT,
+      updated_at REAL NOT NULL);
+    INSERT INTO jobs_new SELECT * FROM jobs;
+    DROP TABLE jobs;
+    ALTER TABLE jobs_new RENAME TO jobs;
+    CREATE INDEX jobs_status ON jobs(status);
+    INSERT INTO jobs (identity, kind, job_json, renderer_version, scene_digest, spp, pixels,
+                      status, attempts, exit_code, updated_at)
+      SELECT identity, 'integration', json_object('integrand', integrand, 'sampler',
+             json(sampler_json), 'count', count, 'trials', trials, 'seed', seed),
+             renderer_version, '', count, trials, 'done', 1, 0, recorded_at
+      FROM integration_results;
+    CREATE TABLE integration_results_new (
+      job_id INTEGER PRIMARY KEY REFERENCES jobs(id),
+      dims INTEGER NOT NULL,
+      mse REAL NOT NULL,
+      mse_standard_error REAL NOT NULL,
+      mean_estimate REAL NOT NULL,
+      exact REAL NOT NULL,
+      wall_s REAL NOT NULL,
+      result_json TEXT NOT NULL,
+      recorded_at REAL NOT NULL);
+    INSERT INTO integration_results_new
+      SELECT j.id, i.dims, i.mse, i.mse_standard_error, i.mean_estimate, i.exact, i.wall_s,
+             i.result_json, i.recorded_at
+      FROM integration_results i JOIN jobs j ON j.identity = i.identity;
+    DROP TABLE integration_results;
+    ALTER TABLE integration_results_new RENAME TO integration_results;
+    CREATE TABLE study_jobs_new (
+      study_id INTEGER NOT NULL REFERENCES studies(id),
+      job_id INTEGER NOT NULL REFERENCES jobs(id),
+      reference_id INTEGER REFERENCES reference_images(id),
+      variant TEXT,
+      algorithm TEXT NOT NULL,
+      spp INTEGER NOT NULL,
+      seed INTEGER NOT NULL,
+      PRIMARY KEY (study_id, job_id));
+    INSERT INTO study_jobs_new SELECT * FROM study_jobs;
+    DROP TABLE study_jobs;
+    ALTER TABLE study_jobs_new RENAME TO study_jobs;
+    """,
     _masked_and_display_errors,
+    # 5 -> 6: the view for the common questions (docs/schema.md): one row per finished render
+    # of a study, one column per job key a study can sweep (jobs are canonical: every key set).
+    """
+    CREATE VIEW study_results AS SELECT
+      t.name AS study, json_extract(t.config_json, '$.base_job.scene') AS scene,
+      json_extract(j.job_json, '$.sampler.type') AS sampler,
+      json_extract(j.job_json, '$.sampler.randomize') AS sampler_randomize,
+      json_extract(j.job_json, '$.integrator.max_depth') AS max_depth,
+      json_extract(j.job_json, '$.integrator.nee') AS nee,
+      json_extract(j.job_json, '$.integrator.mis') AS mis,
+      json_extract(j.job_json, '$.integrator.hemisphere') AS hemisphere,
+      json_extract(j.job_json, '$.integrator.branching') AS branching,
+      json_extract(j.job_json, '$.integrator.roulette.mode') AS roulette_mode,
+      json_extract(j.job_json, '$.integrator.roulette.p') AS roulette_p,
+      json_extract(j.job_json, '$.integrator.roulette.start_depth') AS roulette_start_depth,
+      json_extract(j.job_json, '$.adaptive') AS adaptive,
+      json_extract(j.job_json, '$.camera') AS camera,
+      json_extract(j.job_json, '$.resolution') AS resolution,
+      json_extract(j.job_json, '$.background') AS background,
+      s.variant, s.algorithm, s.spp, s.seed,
+      r.rmse, r.rmse_masked, r.rmse_masked_pixels, r.rmse_display, r.rel_mse, r.mae,
+      json_extract(r.result_json, '$.metrics.mean_error') AS mean_error,
+      r.corrected_mse, r.render_s, r.wall_s, r.paths_per_s, r.mrays_per_s,
+      f.path AS reference, f.noise_variance AS reference_noise_variance,
+      f.noise_variance_masked AS reference_noise_variance_masked,
+      r.image_path AS image, j.identity
+    FROM study_jobs s JOIN studies t ON t.id = s.study_id JOIN jobs j ON j.id = s.job_id
+      JOIN results r ON r.job_id = j.id JOIN reference_images f ON f.id = s.reference_id
+    WHERE j.status = 'done';
+    """,
 ]
 SCHEMA_VERSION = len(MIGRATIONS)
 
@@ -171,6 +262,12 @@ def _claim_is_stale(claimed_by: str | None, lease_until: float | None, now: floa
     except PermissionError:
         return False
     return False
+
+
+def _mark_done(db, job_id: int) -> None:
+    db.execute("UPDATE jobs SET status = 'done', exit_code = 0, error = NULL, stderr = NULL, "
+               "claimed_by = NULL, lease_until = NULL, updated_at = ? WHERE id = ?",
+               (time.time(), job_id))
 
 
 class DamagedDatabase(sqlite3.DatabaseError):
@@ -225,11 +322,11 @@ class Store:
         self._db.create_function("mcrt_located", 1, lambda stored: None if stored is None
                                  else str(root / stored), deterministic=True)
         self._db.execute(f"PRAGMA busy_timeout={BUSY_TIMEOUT_MS}")
+        if not read_only:
+            self._migrate()   # before foreign keys go on: a migration may rebuild a table
         self._db.execute("PRAGMA foreign_keys=ON")
         if read_only:
             self._db.set_authorizer(_read_only_authorizer)
-        else:
-            self._migrate()
 
     def _check_intact(self) -> None:
         """Refuses a damaged file before anything writes to it (even the WAL switch writes the
@@ -243,8 +340,9 @@ class Store:
             verdict = [str(error)]
         if verdict != ["ok"]:
             self._db.close()
+            first = verdict[0].splitlines()[0]   # quick_check may say more, line by line
             raise DamagedDatabase(
-                f"not an intact SQLite database ({verdict[0]}); the file was left untouched: "
+                f"not an intact SQLite database ({first}); the file was left untouched: "
                 f"restore it from a backup, or move it aside and run again to start a new one "
                 f"(its jobs are then rendered again)")
 
@@ -277,6 +375,9 @@ class Store:
                     continue
                 for statement in filter(str.strip, script.split(";")):
                     db.execute(statement)
+            if version < SCHEMA_VERSION and db.execute("PRAGMA foreign_key_check").fetchall():
+                raise RuntimeError(f"{self.path}: migration to schema {SCHEMA_VERSION} broke a "
+                                   f"reference; nothing was changed")
             if row is None:
                 db.execute("INSERT INTO schema_version VALUES (?)", (SCHEMA_VERSION,))
             else:
@@ -406,9 +507,19 @@ class Store:
                  self._stored(image_path), image_checksum, json.dumps(result), time.time(),
                  metrics.get("rmse_masked"), metrics.get("rmse_masked_pixels"),
                  metrics.get("rmse_display")))
-            db.execute("UPDATE jobs SET status = 'done', exit_code = 0, error = NULL, "
-                       "stderr = NULL, claimed_by = NULL, lease_until = NULL, updated_at = ? "
-                       "WHERE id = ?", (time.time(), job_id))
+            _mark_done(db, job_id)
+
+    def record_integration(self, job_id: int, result: dict, wall_s: float) -> None:
+        """An integration job's line: the MSE over its trials against the exact value."""
+        with self.transaction() as db:
+            db.execute(
+                "INSERT OR IGNORE INTO integration_results (job_id, dims, mse, "
+                "mse_standard_error, mean_estimate, exact, wall_s, result_json, recorded_at) "
+                "VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?)",
+                (job_id, result["dims"], result["mse"], result["mse_standard_error"],
+                 result["mean_estimate"], result["exact"], wall_s, json.dumps(result),
+                 time.time()))
+            _mark_done(db, job_id)
 
     def record_failure(self, job_id: int, exit_code: int | None, error: str, stderr: str) -> None:
         with self.transaction() as db:
@@ -440,6 +551,16 @@ class Store:
 
     # ---- reading ---------------------------------------------------------------------------
 
+    def statuses_by_identity(self, identities: list[str]) -> dict[str, str]:
+        """identity -> status of the jobs among `identities` the store has."""
+        found = {}
+        for start in range(0, len(identities), 500):   # SQLite's bound-parameter limit
+            batch = identities[start:start + 500]
+            found.update((row["identity"], row["status"]) for row in self.query(
+                f"SELECT identity, status FROM jobs WHERE identity IN "
+                f"({', '.join('?' * len(batch))})", batch))
+        return found
+
     def job_status(self, job_id: int) -> str:
         return self.query("SELECT status FROM jobs WHERE id = ?", (job_id,))[0]["status"]
 
@@ -470,6 +591,25 @@ class Store:
                 return [(row["samples"], row["wall_s"]) for row in rows]
         return []
 
+    def study_config(self, name: str) -> dict:
+        """The study's config as last planned (its claim included)."""
+        rows = self.query("SELECT config_json FROM studies WHERE name = ?", (name,))
+        return json.loads(rows[0]["config_json"])
+
+    def study_names(self) -> list[str]:
+        return [row["name"] for row in self.query("SELECT name FROM studies ORDER BY name")]
+
+    def remove_study(self, name: str) -> int:
+        """Forgets a study: its row and its links to jobs. Jobs, images and results stay, shared
+        by identity with any study (and any rerun) that has the same jobs. Returns the links
+        removed."""
+        with self.transaction() as db:
+            row = db.execute("SELECT id FROM studies WHERE name = ?", (name,)).fetchone()
+            removed = db.execute("DELETE FROM study_jobs WHERE study_id = ?",
+                                 (row["id"],)).rowcount
+            db.execute("DELETE FROM studies WHERE id = ?", (row["id"],))
+            return removed
+
     def study_id(self, name: str) -> int | None:
         rows = self.query("SELECT id FROM studies WHERE name = ?", (name,))
         return rows[0]["id"] if rows else None
@@ -490,11 +630,29 @@ class Store:
             "JOIN reference_images f ON f.id = s.reference_id "
             "WHERE t.name = ? AND j.status = 'done' ORDER BY s.algorithm, s.spp, s.seed", (name,))
 
+    def integration_rows(self, name: str) -> list[sqlite3.Row]:
+        """One row per finished integration job of the study: its label, N, seed and MSE."""
+        return self.query(
+            "SELECT s.algorithm, s.spp AS count, s.seed, j.pixels AS trials, i.mse, i.wall_s "
+            "FROM study_jobs s JOIN studies t ON t.id = s.study_id "
+            "JOIN jobs j ON j.id = s.job_id JOIN integration_results i ON i.job_id = j.id "
+            "WHERE t.name = ? AND j.status = 'done' ORDER BY s.algorithm, s.spp, s.seed", (name,))
+
     def study_status_counts(self, name: str) -> dict[str, int]:
         rows = self.query("SELECT j.status, COUNT(*) AS n FROM study_jobs s "
                           "JOIN studies t ON t.id = s.study_id JOIN jobs j ON j.id = s.job_id "
                           "WHERE t.name = ? GROUP BY j.status", (name,))
         return {row["status"]: row["n"] for row in rows}
+
+    def failed_chunks(self, name: str) -> list[sqlite3.Row]:
+        """Failed chunks of the study's references, with how many of its jobs each holds up."""
+        return self.query(
+            "SELECT f.identity, c.chunk_index, j.error, (SELECT COUNT(*) FROM study_jobs w "
+            "WHERE w.study_id = t.id AND w.reference_id = f.id) AS waiting "
+            "FROM studies t JOIN reference_images f ON f.id IN (SELECT reference_id FROM "
+            "study_jobs WHERE study_id = t.id) JOIN reference_chunks c ON c.reference_id = f.id "
+            "JOIN jobs j ON j.id = c.job_id WHERE t.name = ? AND j.status = 'failed' "
+            "ORDER BY f.identity, c.chunk_index", (name,))
 
     def study_failures(self, name: str) -> list[sqlite3.Row]:
         return self.query("SELECT s.algorithm, s.spp, s.seed, j.exit_code, j.error FROM study_jobs"

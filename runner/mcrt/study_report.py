@@ -12,8 +12,7 @@ from pathlib import Path
 
 from . import integrate_study, plot
 from .canonical import file_checksum
-from .measurements import study_measurements
-from .paths import REPO_ROOT
+from .config import INTEGRATE_KIND
 from .report import (
     Report,
     bias_table,
@@ -26,6 +25,7 @@ from .report import (
     slope_table,
 )
 from .store import Store
+from .studies import integration_study, measurements_of
 from .verdict import HOLDS, NOT, NOT_SETTLED, PART
 
 MARKS = {HOLDS: "✓", PART: "~", NOT: "✗", NOT_SETTLED: "?"}   # per expectation in the index
@@ -33,7 +33,7 @@ MARKS = {HOLDS: "✓", PART: "~", NOT: "✗", NOT_SETTLED: "?"}   # per expectat
 
 def _git_commit() -> str:
     def git(*args):
-        return subprocess.run(["git", *args], cwd=REPO_ROOT, capture_output=True, text=True,
+        return subprocess.run(["git", *args], capture_output=True, text=True,
                               check=False).stdout.strip()
 
     commit = git("rev-parse", "--short=12", "HEAD") or "unknown"
@@ -62,20 +62,18 @@ def _verdict_section(report: Report, reading: str) -> list[str]:
     return lines + ([f"Reading: {reading}", ""] if reading else [])
 
 
-def _measured(store: Store, study_name: str, config: dict, renderer_version: str,
+def _measured(store: Store, study_name: str, config: dict,
               folder: Path) -> tuple[Report, list[Path]]:
     """The study's report and its plots (one convergence plot per integrand for integrals)."""
-    if config.get("kind") != integrate_study.KIND:
-        report = judged(study_measurements(store, study_name), config["expectations"])
-        return report, plot.plot_study(store, report.measurements, folder)
-    study, errors = integrate_study.parse_integration_study(config, Path(study_name))
-    if errors:
-        raise ValueError("; ".join(errors))
-    measurements = integrate_study.integration_measurements(store, study, renderer_version)
+    measurements = measurements_of(store, study_name, config)
+    report = judged(measurements, config["expectations"])
+    if config.get("kind") != INTEGRATE_KIND:
+        return report, plot.plot_study(store, measurements, folder)
+    study = integration_study(study_name, config)
     plots = [plot.plot_convergence(integrate_study.for_integrand(measurements, study, name),
                                    folder / f"{study_name}-{name}-rmse-vs-n.png", "N points")
              for name in dict.fromkeys(config["integrands"])]
-    return judged(measurements, config["expectations"]), plots
+    return report, plots
 
 
 def write_study_report(store: Store, study_name: str, folder: Path, renderer_version: str,
@@ -83,14 +81,13 @@ def write_study_report(store: Store, study_name: str, folder: Path, renderer_ver
     """Writes folder/report.md, its plots and summary.json; returns the report's path."""
     folder = Path(folder)
     folder.mkdir(parents=True, exist_ok=True)
-    config = json.loads(store.query("SELECT config_json FROM studies WHERE name = ?",
-                                    (study_name,))[0]["config_json"])
+    config = store.study_config(study_name)
     if not config.get("expectations"):
         raise ValueError(f"study {study_name!r} has no expectations: a verdict needs at least one")
-    report, plots = _measured(store, study_name, config, renderer_version, folder)
+    report, plots = _measured(store, study_name, config, folder)
     m = report.measurements
     tables = [comparison_table(m), slope_table(m), equal_time_table(m), bias_table(report)]
-    if config.get("kind") == integrate_study.KIND:
+    if config.get("kind") == INTEGRATE_KIND:
         tables[2] = None   # times of single integrations are mostly process start-up
     notes = job_notes(m)
     lines = [f"# Study `{study_name}`", "", f"**Claim.** {config['claim']}", "",
@@ -124,10 +121,13 @@ def _key_numbers(outcomes) -> str:
 
 
 def write_index(results: Path) -> Path:
-    """results/README.md: one line per written-up study (verdict, key numbers, links)."""
+    """results/README.md: one line per written-up study (verdict, key numbers, links), then the
+    sections written by hand below the table (from its first `## ` heading on), kept as they are."""
     results = Path(results)
+    path = results / "README.md"
     lines = ["# Results", "", "One line per study (`scripts/run-studies.sh` writes them; "
-             "docs/studies.md says how they are run and judged).", "",
+             "docs/studies.md says how they are run and judged; the sections below the table "
+             "are written by hand and kept).", "",
              "| study | verdict | key numbers | report | figure |",
              "| --- | --- | --- | --- | --- |"]
     for summary_path in sorted(results.glob("*/summary.json")):
@@ -137,6 +137,14 @@ def write_index(results: Path) -> Path:
         lines.append(f"| {summary['study']} | {summary['verdict']} | "
                      f"{_cell(summary['key_numbers'])} | "
                      f"[report]({folder}/report.md) | {figure} |")
-    path = results / "README.md"
-    path.write_text("\n".join(lines) + "\n")
+    path.write_text("\n".join(lines + _hand_written_sections(path)) + "\n")
     return path
+
+
+def _hand_written_sections(index: Path) -> list[str]:
+    """What follows the table in an existing index: its lines from the first `## ` heading on."""
+    if not index.is_file():
+        return []
+    lines = index.read_text().splitlines()
+    start = next((i for i, line in enumerate(lines) if line.startswith("## ")), len(lines))
+    return ["", *lines[start:]] if start < len(lines) else []

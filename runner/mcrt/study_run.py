@@ -1,13 +1,15 @@
 """Running a study: plan its jobs and references into the store, render the missing reference
-chunks and merge them, then render the study's jobs against their references. Every job goes
-through one executor (executors.py) and one scheduling loop (`_drive`)."""
+chunks and merge them, then render the study's jobs against their references. An integration
+study's jobs (integrate_study.py) have no reference and run `mcrt-render integrate`. Every job
+of either kind goes through one executor (executors.py) and one scheduling loop (`_drive`),
+with its claim, timeout, retry and version check."""
 
 import contextlib
 import sqlite3
 import sys
 import time
 from collections import deque
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 
 import numpy as np
@@ -15,8 +17,10 @@ from tqdm import tqdm
 
 from . import exr
 from .canonical import file_checksum
-from .config import Study
-from .jobs import PlannedJob, expand_jobs, job_identity
+from .config import IntegrationStudy, ReferenceRecipe, Study, resolve_scene
+from .executors import Executor
+from .integrate_study import IntegrationTask, expand_points, run_integration_task
+from .jobs import Canonicalizer, PlannedJob, expand_jobs, job_identity
 from .paths import ResultsFolder, ResultsUnwritable, publish_bytes
 from .references import ReferencePlan, merge_reference, plan_reference
 from .store import Store, runner_token
@@ -36,21 +40,39 @@ def _fit_job_time(timings: list[tuple[int, float]]) -> tuple[float, float]:
 
 @dataclass
 class PlannedStudy:
-    study: Study
+    study: Study | IntegrationStudy
     renderer_version: str
-    jobs: list[tuple[PlannedJob, str, ReferencePlan]]   # (job, identity, its reference)
+    # (job, identity, its reference; None for an integration job)
+    jobs: list[tuple[PlannedJob, str, ReferencePlan | None]]
     references: dict[str, ReferencePlan]
     duplicates: int = 0
     job_ids: dict[str, int] = field(default_factory=dict)        # identity -> jobs.id
     reference_ids: dict[str, int] = field(default_factory=dict)  # identity -> reference_images.id
 
+    @property
+    def scene_digest(self) -> str:
+        return self.study.scene.digest if isinstance(self.study, Study) else ""
 
-def plan_study(study: Study, renderer_version: str) -> PlannedStudy:
+
+def _canonical_recipe(study: Study, canonicalize: Canonicalizer) -> ReferenceRecipe:
+    """The reference recipe with its sampler canonical, so its spelling is no part of the
+    reference's identity either."""
+    probe = {"scene": str(resolve_scene(study.path, study.base_job["scene"]).resolve()),
+             "sampler": study.reference.sampler}
+    canonical = canonicalize([probe])[0]
+    return replace(study.reference, sampler=canonical["sampler"]) if canonical else study.reference
+
+
+def plan_study(study: Study | IntegrationStudy, renderer_version: str,
+               canonicalize: Canonicalizer) -> PlannedStudy:
+    if isinstance(study, IntegrationStudy):
+        return _plan_integration(study, renderer_version)
     scene_digest = study.scene.digest
     jobs, references, seen = [], {}, set()
-    expanded = expand_jobs(study)
+    expanded = expand_jobs(study, canonicalize)
+    recipe = _canonical_recipe(study, canonicalize)
     for planned in expanded:
-        reference = plan_reference(planned.job, scene_digest, study.reference, renderer_version)
+        reference = plan_reference(planned.job, scene_digest, recipe, renderer_version)
         references.setdefault(reference.identity, reference)
         identity = job_identity(planned.job, scene_digest, renderer_version, reference.identity)
         if identity not in seen:
@@ -59,7 +81,21 @@ def plan_study(study: Study, renderer_version: str) -> PlannedStudy:
     return PlannedStudy(study, renderer_version, jobs, references, len(expanded) - len(jobs))
 
 
+def _plan_integration(study: IntegrationStudy, renderer_version: str) -> PlannedStudy:
+    jobs, seen = [], set()
+    expanded = expand_points(study)
+    for planned in expanded:
+        identity = job_identity(planned.job, "", renderer_version, None)
+        if identity not in seen:
+            seen.add(identity)
+            jobs.append((planned, identity, None))
+    return PlannedStudy(study, renderer_version, jobs, {}, len(expanded) - len(jobs))
+
+
 def _pixels_of(job: dict) -> int:
+    """Pixels of a render; an integration job's trials play that part (count x trials points)."""
+    if "integrand" in job:
+        return job["trials"]
     width, height = job.get("resolution", [256, 256])   # docs/job.md default
     return width * height
 
@@ -81,6 +117,11 @@ def stop_if_unwritable(store: Store, study_name: str):
             f"or make {store.path.parent} writable, then run again to render the rest") from error
 
 
+def _chunk_identity(plan: PlannedStudy, reference: ReferencePlan, chunk_index: int) -> str:
+    return job_identity(reference.chunk_job(chunk_index), plan.scene_digest,
+                        plan.renderer_version, None)
+
+
 def write_plan(store: Store, plan: PlannedStudy) -> int:
     """Records the study, its jobs, references and chunks (idempotent); returns the study id."""
     with stop_if_unwritable(store, plan.study.name):
@@ -89,7 +130,7 @@ def write_plan(store: Store, plan: PlannedStudy) -> int:
 
 def _write_plan(store: Store, plan: PlannedStudy) -> int:
     study = plan.study
-    scene_digest = study.scene.digest
+    scene_digest = plan.scene_digest
     study_id = store.upsert_study(study.name, study.claim, study.raw, str(study.path))
     with store.transaction() as db:
         for identity, reference in plan.references.items():
@@ -98,18 +139,18 @@ def _write_plan(store: Store, plan: PlannedStudy) -> int:
             plan.reference_ids[identity] = reference_id
             for chunk_index in range(reference.recipe.chunks):
                 chunk = reference.chunk_job(chunk_index)
-                chunk_identity = job_identity(chunk, scene_digest, plan.renderer_version, None)
+                chunk_identity = _chunk_identity(plan, reference, chunk_index)
                 chunk_id = store.add_job(db, chunk_identity, "reference_chunk", chunk,
                                          plan.renderer_version, scene_digest, chunk["spp"],
                                          _pixels_of(chunk))
                 store.add_reference_chunk(db, reference_id, chunk_index, chunk_id, chunk["spp"])
         links = []
         for planned, identity, reference in plan.jobs:
-            job_id = store.add_job(db, identity, "study", planned.job, plan.renderer_version,
+            job_id = store.add_job(db, identity, planned.kind, planned.job, plan.renderer_version,
                                    scene_digest, planned.spp, _pixels_of(planned.job))
             plan.job_ids[identity] = job_id
-            links.append((job_id, plan.reference_ids[reference.identity], planned.variant,
-                          planned.algorithm, planned.spp, planned.seed))
+            links.append((job_id, reference and plan.reference_ids[reference.identity],
+                          planned.variant, planned.algorithm, planned.spp, planned.seed))
         store.replace_study_links(db, study_id, links)
     return study_id
 
@@ -124,27 +165,25 @@ class PlanSummary:
     estimate_measured: bool    # from stored timings, or from ASSUMED_JOB_TIME
 
 
-def summarize_plan(store: Store, plan: PlannedStudy, workers: int) -> PlanSummary:
+def summarize_plan(store: Store | None, plan: PlannedStudy, workers: int) -> PlanSummary:
     """Counts and an estimated time: samples left x seconds per sample of stored similar jobs,
-    spread over the workers."""
-    statuses = {job_id: store.job_status(job_id) for job_id in plan.job_ids.values()}
+    spread over the workers. Reads the store only (None: no database yet, nothing done)."""
+    chunks = [(reference.chunk_job(index), _chunk_identity(plan, reference, index))
+              for reference in plan.references.values() for index in range(reference.recipe.chunks)]
+    identities = [identity for _, identity, _ in plan.jobs] + [identity for _, identity in chunks]
+    known = store.statuses_by_identity(identities) if store else {}
+    statuses = [known.get(identity, "pending") for _, identity, _ in plan.jobs]
     left_samples = sum(planned.spp * _pixels_of(planned.job)
-                       for planned, identity, _ in plan.jobs
-                       if statuses[plan.job_ids[identity]] != "done")
-    reference_left = 0
-    for identity, reference in plan.references.items():
-        for row in store.chunk_rows(plan.reference_ids[identity]):
-            if row["status"] != "done":
-                reference_left += row["spp"] * _pixels_of(reference.chunk_job(0))
-    timings = store.timings(plan.study.scene.digest)
+                       for (planned, _, _), status in zip(plan.jobs, statuses, strict=True)
+                       if status != "done")
+    chunks_left = [job for job, identity in chunks if known.get(identity) != "done"]
+    reference_left = sum(job["spp"] * _pixels_of(job) for job in chunks_left)
+    timings = store.timings(plan.scene_digest) if store else []
     measured = len({samples for samples, _ in timings}) >= 2
     overhead, rate = _fit_job_time(timings) if measured else ASSUMED_JOB_TIME
-    jobs_left = sum(1 for status in statuses.values() if status != "done") + sum(
-        1 for identity in plan.references for row in store.chunk_rows(plan.reference_ids[identity])
-        if row["status"] != "done")
+    jobs_left = sum(status != "done" for status in statuses) + len(chunks_left)
     estimate = (jobs_left * overhead + (left_samples + reference_left) * rate) / workers
-    values = list(statuses.values())
-    return PlanSummary(len(values), values.count("done"), values.count("failed"),
+    return PlanSummary(len(statuses), statuses.count("done"), statuses.count("failed"),
                        reference_left, estimate, measured)
 
 
@@ -159,13 +198,15 @@ class RunOptions:
 @dataclass
 class _Work:
     job_id: int
-    task: RenderTask
+    function: object   # run_render_task or run_integration_task, module level for Dask
+    task: RenderTask | IntegrationTask
     allow_failed: bool
     publish: object   # (RenderOutcome) -> None, records the success
 
 
 class StudyRunner:
-    def __init__(self, store: Store, folder: ResultsFolder, executor, options: RunOptions):
+    def __init__(self, store: Store, folder: ResultsFolder, executor: Executor,
+                 options: RunOptions):
         self.store, self.folder, self.executor, self.options = store, folder, executor, options
         self.runner = runner_token()
         self.lease_s = (options.timeout_s or DEFAULT_LEASE_S) + 60.0
@@ -183,7 +224,10 @@ class StudyRunner:
                            for identity, row in reference_rows.items()}
         work = []
         for planned, identity, reference in plan.jobs:
-            if reference.identity in ready:
+            if reference is None:
+                work.append(self._integration_work(plan.job_ids[identity], planned.job,
+                                                   plan.renderer_version))
+            elif reference.identity in ready:
                 self._render_again_if_lost(plan.job_ids[identity])
                 work.append(self._work(plan, plan.job_ids[identity], planned.job,
                                        reference_bytes[reference.identity],
@@ -272,8 +316,19 @@ class StudyRunner:
             self.store.record_success(job_id, outcome.result, outcome.wall_s, str(image_path),
                                       file_checksum(image_path), corrected)
 
-        allow_failed = self.options.retry and self.store.job_status(job_id) == "failed"
-        return _Work(job_id, task, allow_failed, publish)
+        return _Work(job_id, run_render_task, task, self._allow_failed(job_id), publish)
+
+    def _integration_work(self, job_id: int, job: dict, renderer_version: str) -> _Work:
+        task = IntegrationTask(job_id, job, self.options.renderer, self.options.timeout_s,
+                               renderer_version)
+
+        def publish(outcome: RenderOutcome) -> None:
+            self.store.record_integration(job_id, outcome.result, outcome.wall_s)
+
+        return _Work(job_id, run_integration_task, task, self._allow_failed(job_id), publish)
+
+    def _allow_failed(self, job_id: int) -> bool:
+        return self.options.retry and self.store.job_status(job_id) == "failed"
 
     # ---- the one scheduling loop -----------------------------------------------------------
 
@@ -292,7 +347,7 @@ class StudyRunner:
                     verdict = self.store.try_claim(item.job_id, self.runner, self.lease_s,
                                                    item.allow_failed)
                     if verdict == "claimed":
-                        in_flight[self.executor.submit(run_render_task, item.task)] = item
+                        in_flight[self.executor.submit(item.function, item.task)] = item
                     elif verdict == "busy":
                         held_elsewhere.append(item)
                     else:
