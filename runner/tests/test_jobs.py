@@ -16,6 +16,12 @@ def scene(tmp_path):
     return path
 
 
+def as_composed(jobs: list[dict]) -> list[dict]:
+    """A canonicalizer that keeps each job as composed: these tests are about expansion (order,
+    seeds, provenance); filling in the renderer's defaults is tests/test_canonical_jobs.py's."""
+    return jobs
+
+
 def study_config(scene, **overrides):
     """The minimal study on `scene`, named relative to the config (written beside it)."""
     config = minimal_config(**overrides)
@@ -30,7 +36,7 @@ def test_jobs_come_in_variant_axis_seed_order_with_their_provenance(write_config
                   {"name": "sobol", "background": [1, 1, 1], "sampler": {"type": "sobol"}}],
         algorithm=["variant", "integrator.max_depth"])
     config["base_job"]["integrator"] = {"nee": True}
-    jobs = expand_jobs(load_study(write_config(config)))
+    jobs = expand_jobs(load_study(write_config(config)), as_composed)
     assert [(j.variant, j.spp, j.job["integrator"]["max_depth"], j.seed) for j in jobs] == [
         (variant, spp, depth, seed) for variant in ["plain", "sobol"] for spp in [1, 4]
         for depth in [2, 3] for seed in [0, 1]]
@@ -54,14 +60,14 @@ def test_jobs_come_in_variant_axis_seed_order_with_their_provenance(write_config
 
 def test_without_variants_or_algorithm_keys_every_job_is_one_algorithm(write_config, scene):
     study = load_study(write_config(study_config(scene, axes={"spp": [4]})))
-    jobs = expand_jobs(study)
+    jobs = expand_jobs(study, as_composed)
     assert [(j.variant, j.algorithm, j.seed) for j in jobs] == [(None, "all", 0),
                                                                 (None, "all", 1)]
     labelled = load_study(write_config(study_config(scene,
         axes={"spp": [4],
               "sampler": [{"type": "halton", "randomize": "owen"}, {"type": "independent"}]},
         algorithm=["sampler"])))
-    assert [j.algorithm for j in expand_jobs(labelled)][::2] == [
+    assert [j.algorithm for j in expand_jobs(labelled, as_composed)][::2] == [
         "sampler=halton(randomize=owen)", "sampler=independent"]
 
 
@@ -85,6 +91,6 @@ def test_config_key_path_prefers_the_most_specific_entry():
 def test_axis_values_are_copied_into_each_job(write_config, scene):
     nested = {"type": "sobol", "tuning": {"level": 1}}  # the planner does not read job values
     study = load_study(write_config(study_config(scene, axes={"spp": [1, 4], "sampler": [nested]})))
-    jobs = expand_jobs(study)
+    jobs = expand_jobs(study, as_composed)
     jobs[0].job["sampler"]["tuning"]["level"] = 2
     assert [j.job["sampler"] for j in jobs[2:]] == [nested, nested]
