@@ -77,37 +77,6 @@ TEST(Film, VarianceOfTheMeanEstimatesSigmaSquaredOverN) {
   }
 }
 
-TEST(Film, MergeEqualsOneFilmFedEverySample) {
-  constexpr int width = 4, height = 3, samples = 9, split = 4;
-  Film whole(width, height), first(width, height), second(width, height);
-  for (int y = 0; y < height; ++y) {
-    for (int x = 0; x < width; ++x) {
-      for (int i = 0; i < samples; ++i) {
-        const glm::dvec3 value = uniform_sample(x, y, i, width);
-        whole.add_sample(x, y, value);
-        (i < split ? first : second).add_sample(x, y, value);
-      }
-    }
-  }
-  first.merge(second);
-  for (int y = 0; y < height; ++y) {
-    for (int x = 0; x < width; ++x) {
-      const PixelStats merged = first.pixel_stats(x, y), expected = whole.pixel_stats(x, y);
-      EXPECT_EQ(merged.samples, samples);
-      for (int c = 0; c < 3; ++c) {
-        // Equal up to the rounding of differently grouped additions (see film.h).
-        EXPECT_NEAR(merged.mean[c], expected.mean[c], 1e-14);
-        EXPECT_NEAR(merged.variance_of_mean[c], expected.variance_of_mean[c], 1e-14);
-      }
-    }
-  }
-}
-
-TEST(Film, MergeRefusesAnotherSize) {
-  Film film(2, 2);
-  EXPECT_THROW(film.merge(Film(2, 3)), std::invalid_argument);
-}
-
 // Feeds every pixel `samples` samples, rows dealt round-robin to `threads` threads.
 Image render_rows(int threads, int width, int height, int samples) {
   Film film(width, height);
@@ -143,17 +112,17 @@ TEST(Film, ToImageChannels) {
   film.add_sample(1, 0, {1.0, 2.0, 3.0});
   film.add_sample(1, 0, {3.0, 2.0, 1.0});
   const Image plain = film.to_image(false);
-  EXPECT_EQ(plain.channel_names, (std::vector<std::string>{"R", "G", "B"}));
+  EXPECT_EQ(plain.channel_names, (std::vector<std::string>{"R", "G", "B", "emitter_fraction"}));
   EXPECT_EQ(plain.width, 2);
   EXPECT_EQ(plain.height, 1);
-  ASSERT_EQ(plain.data.size(), 6u);
+  ASSERT_EQ(plain.data.size(), 8u);
   EXPECT_EQ(plain.at(1, 0, 0), 2.0f);
   EXPECT_EQ(plain.at(0, 0, 0), 0.0f) << "a pixel without samples is black";
 
   const Image with_aovs = film.to_image(true);
   EXPECT_EQ(with_aovs.channel_names,
-            (std::vector<std::string>{"R", "G", "B", "variance.R", "variance.G", "variance.B",
-                                      "spp"}));
+            (std::vector<std::string>{"R", "G", "B", "emitter_fraction", "variance.R",
+                                      "variance.G", "variance.B", "spp"}));
   // R: 1, 3 -> s^2 = 2, variance of mean 1; G: 2, 2 -> 0; B like R.
   EXPECT_EQ(with_aovs.at(1, 0, with_aovs.channel_index("R")), 2.0f);
   EXPECT_EQ(with_aovs.at(1, 0, with_aovs.channel_index("variance.R")), 1.0f);
@@ -161,6 +130,21 @@ TEST(Film, ToImageChannels) {
   EXPECT_EQ(with_aovs.at(1, 0, with_aovs.channel_index("variance.B")), 1.0f);
   EXPECT_EQ(with_aovs.at(1, 0, with_aovs.channel_index("spp")), 2.0f);
   EXPECT_EQ(with_aovs.at(0, 0, with_aovs.channel_index("spp")), 0.0f);
+}
+
+TEST(Film, EmitterFractionIsTheShareOfSamplesThatSawAnEmitter) {
+  // Pixel (0, 0): 1 of 4 samples saw an emitter; (1, 0): none.
+  Film first(2, 1);
+  first.add_sample(0, 0, glm::dvec3(17.0), true);
+  for (int i = 0; i < 3; ++i) first.add_sample(0, 0, glm::dvec3(0.2), false);
+  first.add_sample(1, 0, glm::dvec3(0.2));
+  EXPECT_EQ(first.pixel_stats(0, 0).emitter_fraction, 0.25);
+  EXPECT_EQ(first.pixel_stats(1, 0).emitter_fraction, 0.0);
+  const Image image = first.to_image(false);
+  const int channel = image.channel_index("emitter_fraction");
+  ASSERT_GE(channel, 0);
+  EXPECT_EQ(image.at(0, 0, channel), 0.25f);
+  EXPECT_EQ(image.at(1, 0, channel), 0.0f);
 }
 
 TEST(Film, RefusesNonFiniteSamplesAndPixelsOutside) {

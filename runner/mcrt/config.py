@@ -22,7 +22,7 @@ from .scene_bundle import SceneBundle, load_scene_bundle
 
 # expectations, slope_range and reading are the verdict's (runner/mcrt/verdict.py, docs/studies.md).
 STUDY_KEYS = {"name", "claim", "base_job", "axes", "variants", "seeds", "reference", "algorithm",
-              "expectations", "slope_range", "reading", "allow_unlit", "baseline",
+              "expectations", "slope_range", "reading", "metric", "allow_unlit", "baseline",
               "cost"}
 REFERENCE_KEYS = {"spp", "sampler", "chunks", "seed_base", "scene"}
 COST_KEYS = {"spp", "repeats", "cpu"}
@@ -44,10 +44,17 @@ METRICS = {
     "rmse": "whole-image RMSE against the reference (HDR, linear)",
     "corrected_rmse": "sqrt(max(0, RMSE² − the reference's own per-pixel variance))",
     "rmse_masked": "RMSE over the pixels whose reference does not see an emitter",
+    "corrected_rmse_masked": "sqrt(max(0, masked RMSE² − the reference's variance over the "
+                             "same pixels))",
     "rmse_display": "RMSE of the sRGB-encoded image clamped to [0, 1]",
     "rel_mse": "relative MSE, mean of (render − reference)² / (reference² + 0.01)",
     "mae": "mean absolute error",
 }
+# What a render study's config may name as its `metric`, and the default (docs/config.md, "The
+# metric"): emitter-masked RMSE, since where the camera sees a light, whole-image RMSE measures
+# the light's outline.
+RANKING_METRICS = ("rmse", "rmse_masked", "rmse_display", "rel_mse")
+DEFAULT_RANKING_METRIC = "rmse_masked"
 # What an expectation may compare: the per-seed metrics and two of every cell.
 EXPECTATION_METRICS = [*METRICS, "render_s", "efficiency"]
 EXPECTATION_TYPES = {"slope": {"algorithm", "within"},
@@ -183,6 +190,7 @@ class Study:
     scenes: dict[str, SceneBundle]   # absolute path -> bundle: every job's and reference's scene
     raw: dict = field(repr=False)
     cost: CostRecipe | None = None
+    metric: str = DEFAULT_RANKING_METRIC
 
     @property
     def scene(self) -> SceneBundle:
@@ -417,6 +425,15 @@ def check_scenes(entries: list[tuple[str, object]], config_path: Path, errors: l
     return bundles
 
 
+def _check_metric(metric, errors: list[str]) -> str:
+    if metric is None:
+        return DEFAULT_RANKING_METRIC
+    if metric not in RANKING_METRICS:
+        errors.append(f"metric: expected one of {', '.join(RANKING_METRICS)}, got "
+                      f"{_describe(metric)}")
+    return metric
+
+
 def resolve_scene(config_path: Path, scene: str) -> Path:
     """A relative `scene` is taken from the config file's folder (like an include path), so a
     config and its scenes can move together."""
@@ -461,6 +478,7 @@ def parse_study(raw, config_path: Path) -> Study:
     seed_base = reference.seed_base if reference else DEFAULT_SEED_BASE
     seeds = _check_seeds(raw.get("seeds"), seed_base, errors)
     algorithm_keys = _check_algorithm(raw.get("algorithm"), axes, variants, errors)
+    metric = _check_metric(raw.get("metric"), errors)
     if not isinstance(raw.get("allow_unlit", False), bool):
         errors.append(f"allow_unlit: expected true or false, got {_describe(raw['allow_unlit'])}")
     errors += _baseline_errors(raw.get("baseline"), algorithm_keys, "scene" in axes)
@@ -472,7 +490,7 @@ def parse_study(raw, config_path: Path) -> Study:
     if errors:
         raise ConfigError(errors)
     return Study(name, claim, config_path, base_job, axes, variants, seeds, reference,
-                 algorithm_keys, scenes, raw, cost)
+                 algorithm_keys, scenes, raw, cost, metric)
 
 
 def _check_study_scenes(base_job: dict, axes: dict, config_path: Path, errors: list[str]

@@ -20,12 +20,12 @@ from scipy import stats
 
 from . import exr
 from .canonical import get_path
-from .config import METRICS
+from .config import DEFAULT_RANKING_METRIC, METRICS
 from .store import Store
 
 DEFAULT_METRIC = "rmse"
 # A metric's form with the reference's noise removed, used for fits when the study has it.
-NOISE_CORRECTED = {"rmse": "corrected_rmse"}
+NOISE_CORRECTED = {"rmse": "corrected_rmse", "rmse_masked": "corrected_rmse_masked"}
 # The reference's noise is "well below" a measured MSE when it is under this fraction of it.
 REFERENCE_NOISE_FRACTION = 0.1
 # Equal-time comparisons read each algorithm's fitted line at this many log-spaced times.
@@ -189,8 +189,8 @@ class Measurements:
 
 
 def ranking_metric(config: dict) -> str:
-    """The metric a study ranks and judges by: the config's `metric`, else whole-image RMSE."""
-    return config.get("metric") or DEFAULT_METRIC
+    """The metric a study ranks and judges by: the config's `metric`, else the default."""
+    return config.get("metric") or DEFAULT_RANKING_METRIC
 
 
 def standard_error(values: list[float]) -> float:
@@ -363,6 +363,10 @@ def _seed_result(row, algorithm: str, keys: list[str], reference: Reference) -> 
                if name in row.keys() and row[name] is not None}
     if row["corrected_mse"] is not None:
         metrics["corrected_rmse"] = math.sqrt(max(row["corrected_mse"], 0.0))
+    masked_noise = row["reference_noise_variance_masked"]
+    if row["rmse_masked"] is not None and masked_noise is not None:
+        metrics["corrected_rmse_masked"] = math.sqrt(max(row["rmse_masked"] ** 2 - masked_noise,
+                                                         0.0))
     mean_error = row["mean_error"]
     job = json.loads(row["job_json"])
     return SeedResult(algorithm, _axis_values(keys, job, row["variant"]),

@@ -33,6 +33,19 @@ def _relative_image_paths(db) -> None:
                "WHERE path IS NOT NULL")
 
 
+def _masked_and_display_errors(db) -> None:
+    """4 -> 5: the renderer's emitter-masked and display-referred errors (docs/job.md#metrics),
+    NULL in rows recorded before, and the reference's own variance over the unmarked pixels,
+    which rmse_masked's noise correction needs. Adds only the columns a table lacks, so a
+    database whose version was set back runs it again harmlessly."""
+    for table, column, kind in (("results", "rmse_masked", "REAL"),
+                                ("results", "rmse_masked_pixels", "INTEGER"),
+                                ("results", "rmse_display", "REAL"),
+                                ("reference_images", "noise_variance_masked", "REAL")):
+        if column not in {row[1] for row in db.execute(f"PRAGMA table_info({table})")}:
+            db.execute(f"ALTER TABLE {table} ADD COLUMN {column} {kind}")
+
+
 # MIGRATIONS[i] brings the schema from version i to i + 1: an SQL script, or a function of the
 # connection for what SQL cannot say. Append, never edit.
 MIGRATIONS = [
@@ -195,11 +208,14 @@ MIGRATIONS = [
     DROP TABLE study_jobs;
     ALTER TABLE study_jobs_new RENAME TO study_jobs;
     """,
-    # 4 -> 5: the view for the common questions (docs/schema.md): one row per finished render
+    _masked_and_display_errors,
+    # 5 -> 6: the view for the common questions (docs/schema.md): one row per finished render
     # of a study, one column per job key a study can sweep (jobs are canonical: every key set).
     """
     CREATE VIEW study_results AS SELECT
-      t.name AS study, json_extract(t.config_json, '$.base_job.scene') AS scene,
+      t.name AS study,
+      COALESCE(json_extract(t.config_json, '$.base_job.scene'), json_extract(j.job_json, '$.scene'))
+        AS scene,
       json_extract(j.job_json, '$.sampler.type') AS sampler,
       json_extract(j.job_json, '$.sampler.randomize') AS sampler_randomize,
       json_extract(j.job_json, '$.integrator.max_depth') AS max_depth,
@@ -215,16 +231,17 @@ MIGRATIONS = [
       json_extract(j.job_json, '$.resolution') AS resolution,
       json_extract(j.job_json, '$.background') AS background,
       s.variant, s.algorithm, s.spp, s.seed,
-      r.rmse, r.rel_mse, r.mae,
+      r.rmse, r.rmse_masked, r.rmse_masked_pixels, r.rmse_display, r.rel_mse, r.mae,
       json_extract(r.result_json, '$.metrics.mean_error') AS mean_error,
       r.corrected_mse, r.render_s, r.wall_s, r.paths_per_s, r.mrays_per_s,
       f.path AS reference, f.noise_variance AS reference_noise_variance,
+      f.noise_variance_masked AS reference_noise_variance_masked,
       r.image_path AS image, j.identity
     FROM study_jobs s JOIN studies t ON t.id = s.study_id JOIN jobs j ON j.id = s.job_id
       JOIN results r ON r.job_id = j.id JOIN reference_images f ON f.id = s.reference_id
     WHERE j.status = 'done';
     """,
-    # 5 -> 6: cost for equal-time comparisons (runner/mcrt/cost.py): each timed render of one
+    # 6 -> 7: cost for equal-time comparisons (runner/mcrt/cost.py): each timed render of one
     # algorithm's cost job, in the order they ran (interleaved with the other algorithms').
     """
     CREATE TABLE cost_timings (
@@ -499,13 +516,16 @@ class Store:
                 "INSERT OR IGNORE INTO results (job_id, rmse, rel_mse, mae, corrected_mse, load_s,"
                 " bvh_s, render_s, total_s, wall_s, camera_paths, camera_rays, bounce_rays, "
                 "shadow_rays, mrays_per_s, paths_per_s, image_path, image_checksum, result_json, "
-                "recorded_at) VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)",
+                "recorded_at, rmse_masked, rmse_masked_pixels, rmse_display) "
+                "VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)",
                 (job_id, metrics.get("rmse"), metrics.get("rel_mse"), metrics.get("mae"),
                  corrected_mse, timings.get("load_s"), timings.get("bvh_s"),
                  timings.get("render_s"), timings.get("total_s"), wall_s,
                  counts.get("camera_paths"), counts.get("camera_rays"), counts.get("bounce_rays"),
                  counts.get("shadow_rays"), result.get("mrays_per_s"), result.get("paths_per_s"),
-                 self._stored(image_path), image_checksum, json.dumps(result), time.time()))
+                 self._stored(image_path), image_checksum, json.dumps(result), time.time(),
+                 metrics.get("rmse_masked"), metrics.get("rmse_masked_pixels"),
+                 metrics.get("rmse_display")))
             _mark_done(db, job_id)
 
     def record_integration(self, job_id: int, result: dict, wall_s: float) -> None:
@@ -535,12 +555,13 @@ class Store:
                        " updated_at = ? WHERE id = ?", (time.time(), job_id))
 
     def record_reference(self, reference_id: int, path: str, checksum: str,
-                         noise_variance: float, render_s: float) -> None:
+                         noise_variance: float, render_s: float,
+                         noise_variance_masked: float | None = None) -> None:
         with self.transaction() as db:
             db.execute("UPDATE reference_images SET path = ?, checksum = ?, noise_variance = ?, "
-                       "render_s = ?, merged_at = ? WHERE id = ?",
+                       "render_s = ?, merged_at = ?, noise_variance_masked = ? WHERE id = ?",
                        (self._stored(path), checksum, noise_variance, render_s, time.time(),
-                        reference_id))
+                        noise_variance_masked, reference_id))
 
     def forget_reference_image(self, reference_id: int) -> None:
         with self.transaction() as db:
@@ -616,11 +637,13 @@ class Store:
         """One row per finished job of the study, joined with its result and reference."""
         return self.query(
             "SELECT s.algorithm, s.variant, s.spp, s.seed, j.identity, r.rmse, r.rel_mse, r.mae, "
-            "r.corrected_mse, r.render_s, r.wall_s, r.paths_per_s, "
+            "r.corrected_mse, r.rmse_masked, r.rmse_masked_pixels, r.rmse_display, "
+            "r.render_s, r.wall_s, r.paths_per_s, "
             "mcrt_located(r.image_path) AS image_path, "
             "json_extract(r.result_json, '$.metrics.mean_error') AS mean_error, j.job_json, "
             "j.pixels, mcrt_located(f.path) AS reference_path, "
-            "f.noise_variance AS reference_noise_variance "
+            "f.noise_variance AS reference_noise_variance, "
+            "f.noise_variance_masked AS reference_noise_variance_masked "
             "FROM study_jobs s JOIN studies t ON t.id = s.study_id "
             "JOIN jobs j ON j.id = s.job_id JOIN results r ON r.job_id = j.id "
             "JOIN reference_images f ON f.id = s.reference_id "

@@ -22,7 +22,7 @@ from .executors import Executor
 from .integrate_study import IntegrationTask, expand_points, run_integration_task
 from .jobs import Canonicalizer, PlannedJob, expand_jobs, job_identity
 from .paths import ResultsFolder, ResultsUnwritable, publish_bytes
-from .references import ReferencePlan, merge_chunks, plan_reference
+from .references import ReferencePlan, merge_reference, plan_reference
 from .store import Store, runner_token
 from .worker import RenderOutcome, RenderTask, run_render_task
 
@@ -290,12 +290,18 @@ class StudyRunner:
             print(f"mcrt: reference {identity} is incomplete (failed chunks); its jobs wait",
                   file=sys.stderr)
             return False
-        merged, noise = merge_chunks([exr.read_rgb(row["image_path"]) for row in rows],
-                                     [row["spp"] for row in rows])
+        merged = merge_reference(
+            [exr.read_rgb(row["image_path"]) for row in rows],
+            [exr.read_channel(row["image_path"], "emitter_fraction") for row in rows],
+            [row["spp"] for row in rows])
+        extra = {} if merged.emitter_fraction is None else {
+            "emitter_fraction": merged.emitter_fraction}
         path = self.folder.reference_path(identity)
-        publish_bytes(exr.encode_rgb(merged), path)
-        self.store.record_reference(reference_id, str(path), file_checksum(path), noise,
-                                    sum(row["render_s"] or 0.0 for row in rows))
+        publish_bytes(exr.encode_rgb(merged.image, extra), path)
+        self.store.record_reference(reference_id, str(path), file_checksum(path),
+                                    merged.noise_variance,
+                                    sum(row["render_s"] or 0.0 for row in rows),
+                                    merged.noise_variance_masked)
         return True
 
     def _chunk_work(self, plan, reference: ReferencePlan, row) -> _Work:
