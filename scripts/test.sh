@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Sets up, builds and runs every test: the C++ unit tests (CTest), the same under ASan+UBSan
-# with a bounded libFuzzer run of each harness, then the runner's and the end-to-end tests
-# (pytest). Exits non-zero if anything fails.
+# with a bounded libFuzzer run of each harness, ruff over the runner and the tests, then the
+# runner's and the end-to-end tests (pytest). Exits non-zero if anything fails.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -11,6 +11,9 @@ echo "== C++ unit tests (ctest)"
 ctest --test-dir build --output-on-failure -j2
 
 bash scripts/sanitize-and-fuzz.sh
+
+echo "== lint of the runner and the tests (ruff, rules in runner/pyproject.toml)"
+.venv/bin/ruff check --config runner/pyproject.toml runner tests
 
 echo "== runner and end-to-end tests (pytest)"
 .venv/bin/pytest -q runner/tests tests

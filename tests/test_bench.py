@@ -8,7 +8,8 @@ from conftest import SCENES
 
 
 def test_bench_prints_a_consistent_row_per_thread_count(renderer):
-    completed = subprocess.run([renderer, "bench", "--quick", "--scene", SCENES / "cornell-box.gltf"],
+    completed = subprocess.run([renderer, "bench", "--quick", "--scene",
+                                SCENES / "cornell-box.gltf"],
                                capture_output=True, text=True, timeout=300, check=True)
     rows = {int(fields[0]): [float(f.rstrip("%")) for f in fields[1:]]
             for fields in (line.split() for line in completed.stdout.splitlines())
@@ -18,7 +19,8 @@ def test_bench_prints_a_consistent_row_per_thread_count(renderer):
     camera, bounce, shadow = map(int, mix.groups())
     assert camera == 256 * 256   # --quick: 1 spp at 256x256
     for row in rows.values():
-        paths_per_s, mrays_per_s, camera_x16, bounce_x1, bounce_x16, shadow_x16, bound, fraction = row
+        (paths_per_s, mrays_per_s, camera_x16, bounce_x1, bounce_x16, shadow_x16, bound,
+         fraction) = row
         # The path tracer's rays per path are the recorded mix's: the same job, deterministic.
         rays_per_path = mrays_per_s * 1e6 / paths_per_s
         assert abs(rays_per_path / ((camera + bounce + shadow) / camera) - 1) < 0.01

@@ -5,7 +5,6 @@ queries that crash or hang, results lost on disk, a runner killed mid-render."""
 import base64
 import json
 import math
-import os
 import shutil
 import signal
 import sqlite3
@@ -229,7 +228,8 @@ def test_schema_2_absolute_image_paths_become_relative(tmp_path):
                               ("reference_images", {"path": f"{root}/refs/r.exr"})):
             columns = {c[1]: c for c in db.execute(f"PRAGMA table_info({table})")}
             row = {name: values.get(name, "x" if column[2] == "TEXT" else 1)
-                   for name, column in columns.items() if column[3] and column[4] is None and not column[5]}
+                   for name, column in columns.items()
+                   if column[3] and column[4] is None and not column[5]}
             row.update(values)
             db.execute(f"INSERT INTO {table} ({', '.join(row)}) VALUES "
                        f"({', '.join('?' * len(row))})", list(row.values()))

@@ -19,19 +19,22 @@ def tiny_light_scene(folder, half_size):
     return path
 
 
-def test_a_light_below_float_precision_warns_in_the_result_line_and_in_mcrt_plan(mcrt, tmp_path, renderer):
+def test_a_light_below_float_precision_warns_in_the_result_line_and_in_mcrt_plan(mcrt, tmp_path,
+                                                                                 renderer):
     # Half-size 0.5e-10 at x ~ 278 mm: 1e-8 mm across, under float's step of 3e-5 there.
     scene = tiny_light_scene(tmp_path, 0.5e-10)
     job = tmp_path / "job.json"
     job.write_text(json.dumps({"scene": str(scene), "resolution": [4, 4], "spp": 1}))
-    completed = subprocess.run([renderer, "render", job], capture_output=True, text=True, timeout=60)
+    completed = subprocess.run([renderer, "render", job], capture_output=True, text=True,
+                               timeout=60)
     assert completed.returncode == 0, completed.stderr
     warnings = json.loads(completed.stdout.splitlines()[-1])["warnings"]
     assert any("emissive, their light lost" in warning for warning in warnings), warnings
 
     # Its only light lost, the scene has no emitter: allowed here, refused otherwise.
     plan = mcrt.run("plan", mcrt.write_config(tiny_study(scene=str(scene), allow_unlit=True)))
-    assert "warning: base_job.scene: 2 of them emissive, their light lost" in plan.stderr, plan.stderr
+    assert "warning: base_job.scene: 2 of them emissive, their light lost" in plan.stderr, \
+        plan.stderr
 
 
 def test_a_small_light_float_can_hold_renders_without_a_warning(mcrt, tmp_path, renderer):

@@ -4,9 +4,10 @@ how noisy it still is.
 Two jobs share a reference when they estimate the same converged image. Everything in a job
 changes that image except the keys below, which only change how the same integral is estimated:
 the sampler, spp, seed and adaptive sampling (how sample points are chosen), the hemisphere pdf,
-the light sampling strategy (area or solid angle: another pdf for the same light), branching and Russian roulette (unbiased by construction, Eq. 15.2/15.3), and next-event
-estimation. NEE is excluded too: with MIS (Veach 1997, ch. 9) light and BSDF sampling estimate the
-same direct-lighting integral, so the limit is unchanged. If an implementation made them differ,
+the light sampling strategy (area or solid angle: another pdf for the same light), branching
+and Russian roulette (unbiased by construction, Eq. 15.2/15.3), and next-event estimation.
+NEE is excluded too: with MIS (Veach 1997, ch. 9) light and BSDF sampling estimate the same
+direct-lighting integral, so the limit is unchanged. If an implementation made them differ,
 the noise-corrected error of one of the two would stop falling with spp, which the study reports
 rather than hides. max_depth, resolution, camera, background and the scene stay in the key.
 """

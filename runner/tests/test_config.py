@@ -3,9 +3,8 @@
 import json
 
 import pytest
-from study_configs import SCENES, minimal_config
-
 from mcrt.config import ConfigError, load_study
+from study_configs import SCENES, minimal_config
 
 
 def errors_of(path) -> list[str]:

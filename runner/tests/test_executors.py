@@ -5,14 +5,13 @@ executor that implements only the protocol (one task at a time, in the calling t
 import concurrent.futures
 from pathlib import Path
 
-from study_configs import minimal_config
-
 from mcrt.canonical import renderer_canonicalizer
 from mcrt.config import parse_any_study
 from mcrt.executors import Executor, LocalExecutor
 from mcrt.paths import ResultsFolder, renderer_version
 from mcrt.store import Store
 from mcrt.study_run import RunOptions, StudyRunner, plan_study, write_plan
+from study_configs import minimal_config
 
 
 class InlineExecutor:

@@ -5,8 +5,8 @@ browser), the escaping of embedded data, and the verdict section."""
 import base64
 import json
 import zlib
-import numpy as np
 
+import numpy as np
 from mcrt.html_report import HALF_MAX, _script_json, _verdict, encode_half_rgb
 from mcrt.measurements import aggregate
 from mcrt.report import Report

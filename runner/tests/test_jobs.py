@@ -1,10 +1,9 @@
 """Expanding a study into jobs: order, seeds, variants, provenance and algorithm labels."""
 
 import pytest
-from study_configs import minimal_config
-
 from mcrt.config import load_study
 from mcrt.jobs import config_key_path, describe_value, expand_jobs
+from study_configs import minimal_config
 
 
 @pytest.fixture

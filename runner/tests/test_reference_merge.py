@@ -3,7 +3,6 @@
 import math
 
 import numpy as np
-
 from mcrt.references import merge_chunks, merge_emitter_fractions, merge_reference
 
 

@@ -6,7 +6,6 @@ import math
 import statistics
 
 import numpy as np
-
 from mcrt.measurements import Reference, SeedResult, aggregate, label_keys, log_log_fit
 
 

@@ -5,12 +5,11 @@ rules). run-studies.sh refuses an unknown study by name."""
 import subprocess
 
 import pytest
-from study_configs import REPO_ROOT
-
 from mcrt.canonical import renderer_canonicalizer
 from mcrt.config import IntegrationStudy, expectation_errors, load_study
 from mcrt.integrate_study import expand_points
 from mcrt.jobs import expand_jobs
+from study_configs import REPO_ROOT
 
 CONFIGS = sorted((REPO_ROOT / "configs" / "studies").glob("*.json")) + [
     REPO_ROOT / "configs" / "default.json"]

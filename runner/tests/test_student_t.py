@@ -5,9 +5,8 @@ import math
 
 import numpy as np
 import pytest
-from scipy import stats
-
 from mcrt.verdict import detectable_shift, t_band
+from scipy import stats
 
 
 @pytest.mark.parametrize("dof, quantile_975", [(1, 12.706205), (2, 4.302653), (3, 3.182446),

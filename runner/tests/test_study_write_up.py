@@ -9,9 +9,8 @@ import subprocess
 import sys
 
 import pytest
-from study_configs import SCENES
-
 from mcrt.paths import find_renderer
+from study_configs import SCENES
 
 
 @pytest.fixture(scope="module")

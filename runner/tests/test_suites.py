@@ -2,13 +2,12 @@
 reference from another scene, each error naming its key path."""
 
 import pytest
-from study_configs import SCENES, minimal_config
-
 from mcrt.canonical import renderer_canonicalizer
 from mcrt.config import ConfigError, load_study
 from mcrt.references import plan_reference
 from mcrt.study_run import plan_study
 from mcrt.suites import suite_plan_errors
+from study_configs import SCENES, minimal_config
 
 SAMPLERS = [{"type": "independent"}, {"type": "stratified"}]
 

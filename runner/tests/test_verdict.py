@@ -5,7 +5,6 @@ import math
 
 import numpy as np
 import pytest
-
 from mcrt.config import expectation_errors
 from mcrt.measurements import Bias, Cell, Estimate, Reference, SeedResult, aggregate
 from mcrt.verdict import HOLDS, NOT, NOT_SETTLED, PART, evaluate, study_verdict, t_band
