@@ -35,7 +35,9 @@ def test_cost_timings_interleave_and_the_equal_time_table_uses_their_medians(mcr
         times = [median[algorithm] * spp / COST["spp"] for spp in spps]
         for spp, time_s in zip(spps, times, strict=True):
             assert math.isclose(cells[(algorithm, spp)]["cost_s"], time_s, rel_tol=1e-12)
-        errors = [cells[(algorithm, spp)]["corrected_rmse_mean"] for spp in spps]
+        # The equal-time table fits the ranking metric (default: emitter-masked RMSE), noise-
+        # corrected.
+        errors = [cells[(algorithm, spp)]["corrected_rmse_masked_mean"] for spp in spps]
         slope, intercept = np.polyfit(np.log(times), np.log(errors), 1)
         lines[algorithm] = (slope, intercept, min(times), max(times))
     low = max(line[2] for line in lines.values())

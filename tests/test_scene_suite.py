@@ -28,7 +28,8 @@ def test_suite_reports_per_scene_and_the_geometric_mean_over_scenes(mcrt):
     references = mcrt.rows("SELECT image_key_json FROM reference_images")
     assert sorted(Path(json.loads(key)["scene"]).stem for (key,) in references) == [
         "cornell-box", "cornell-spheres"]
-    raw = mcrt.rows("SELECT j.job_json, s.algorithm, s.spp, r.rmse FROM study_jobs s "
+    # The ranking metric: by default the emitter-masked RMSE (docs/config.md, "The metric").
+    raw = mcrt.rows("SELECT j.job_json, s.algorithm, s.spp, r.rmse_masked FROM study_jobs s "
                     "JOIN jobs j ON j.id = s.job_id JOIN results r ON r.job_id = s.job_id")
     assert len(raw) == 2 * 2 * 2 * 2   # scenes x spp x samplers x seeds
 
