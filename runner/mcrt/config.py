@@ -58,12 +58,15 @@ DEFAULT_RANKING_METRIC = "rmse_masked"
 # What an expectation may compare: the per-seed metrics and two of every cell.
 EXPECTATION_METRICS = [*METRICS, "render_s", "efficiency"]
 EXPECTATION_TYPES = {"slope": {"algorithm", "within"},
-                     "compare": {"metric", "algorithm", "is", "than"},
+                     "compare": {"algorithm", "is", "than"},
                      "equal_time": {"algorithm", "is", "than"},
-                     "best": {"metric", "algorithm"},
+                     "best": {"algorithm"},
                      "unbiased": {"algorithms", "within_se"}}
 EXPECTATION_OPTIONAL = {"why", "spp", "among", "scene"}   # scene: one scene of a suite
+# An expectation without `metric` is judged by the study's (its ranking metric, or that
+# metric's noise-corrected form for fits).
 EXPECTATION_OPTIONAL_BY_TYPE = {"slope": {"metric"}, "equal_time": {"metric"},
+                                "compare": {"metric"}, "best": {"metric"},
                                 "unbiased": {"max_bias_percent", "power"}}
 
 

@@ -83,7 +83,7 @@ def _span(values: list[float]) -> str:
 def _compare(measurements: Measurements, e: dict) -> tuple[str, str, str]:
     mine = _cells_by_spp(measurements, e["algorithm"], e.get("spp"))
     theirs = _cells_by_spp(measurements, e["than"], e.get("spp"))
-    metric = e["metric"]
+    metric = e.get("metric") or measurements.metric
     shared = sorted(spp for spp in set(mine) & set(theirs)
                     if _has(mine[spp], metric) and _has(theirs[spp], metric))
     passed = [spp for spp in shared if _passes(mine[spp].value(metric),
@@ -128,7 +128,8 @@ def _equal_time(measurements: Measurements, e: dict) -> tuple[str, str, str]:
 
 def _best(measurements: Measurements, e: dict) -> tuple[str, str, str]:
     among = e.get("among") or measurements.algorithms
-    if e["metric"] == "equal_time_rmse":
+    named = e.get("metric") or measurements.metric
+    if named == "equal_time_rmse":
         metric = measurements.fit_metric
         lines = {a: measurements.time_lines[(a, metric)] for a in among
                  if (a, metric) in measurements.time_lines}
@@ -139,14 +140,14 @@ def _best(measurements: Measurements, e: dict) -> tuple[str, str, str]:
     else:
         by_spp = {a: _cells_by_spp(measurements, a, e.get("spp")) for a in among}
         shared = sorted(set.intersection(*(set(cells) for cells in by_spp.values())))
-        pick = max if LARGER_IS_BETTER[e["metric"]] else min
-        winners = [pick(among, key=lambda a, s=s: by_spp[a][s].value(e["metric"]))
+        pick = max if LARGER_IS_BETTER[named] else min
+        winners = [pick(among, key=lambda a, s=s: by_spp[a][s].value(named))
                    for s in shared]
         where, note = [f"{s} spp" for s in shared], ""
     passed = sum(winner == e["algorithm"] for winner in winners)
     listing = "; ".join(f"{w}: {winner}" for w, winner in zip(where, winners, strict=True))
     return _grade_fraction(passed, len(winners)), (
-        f"best {e['metric']} is {e['algorithm']} at {passed} of {len(winners)} points; "
+        f"best {named} is {e['algorithm']} at {passed} of {len(winners)} points; "
         f"winners: {listing}{note}"), f"best at {passed}/{len(winners)}" + (
         "" if passed == len(winners) else
         f" (else {', '.join(sorted(set(winners) - {e['algorithm']}))})")

@@ -46,6 +46,21 @@ def test_compare_counts_the_spp_where_it_holds():
                   dict(e, **{"is": "higher"})) == [PART, HOLDS, NOT, PART]
 
 
+def test_compare_and_best_without_a_metric_use_the_studys():
+    # Whole-image RMSE ranks "edge" first, the masked RMSE "estimator": an expectation that
+    # names no metric must be judged by the study's ranking metric, whichever that is.
+    def result(algorithm, spp, rmse, rmse_masked):
+        return SeedResult(algorithm, {}, spp, 0, {"rmse": rmse, "rmse_masked": rmse_masked},
+                          spp * 1e-3, math.nan, None)
+    results = [result("edge", spp, 0.1, 0.3) for spp in (1, 4)] + [
+        result("estimator", spp, 0.2, 0.1) for spp in (1, 4)]
+    compare = {"type": "compare", "algorithm": "estimator", "is": "lower", "than": "edge"}
+    best = {"type": "best", "algorithm": "estimator"}
+    for metric, expected in (("rmse_masked", HOLDS), ("rmse", NOT)):
+        measurements = aggregate("t", "", results, metric)
+        assert [o.grade for o in evaluate(measurements, [compare, best])] == [expected, expected]
+
+
 def test_equal_time_reads_fitted_lines_at_common_times():
     # Same error per spp, but "slow" takes 4x the time: at equal time it is 2x worse (slope -1/2).
     fast = power_law("fast", -0.5)
@@ -190,7 +205,6 @@ def test_bad_expectations_are_named_by_key_path():
                 "expectations[1].metric: expected one of",
                 "expectations[1].is: expected 'lower' or 'higher'",
                 "expectations[2].algorithm: required",
-                "expectations[2].metric: required",
                 "expectations[3].within_se: expected a number",
                 "expectations[3].max_bias_percent: expected a percentage > 0",
                 "expectations[3].power: expected a probability between 0 and 1",
