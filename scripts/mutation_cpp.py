@@ -11,12 +11,18 @@ times out a test is killed; one that passes them all survives and its diff is pr
 review (a survivor is either a gap in the tests or an equivalent mutant). The original file is
 restored after every mutant, and on Ctrl-C or SIGTERM. Sampling is per file, up to
 --per-file compiling mutants each, and stops starting new mutants after --budget-minutes.
+
+Most regex mutants do not compile, so each is first checked with the compiler's -fsyntax-only
+on one translation unit (the file itself, or for a header one .cpp that includes it, from the
+build folder's compile_commands.json): a few seconds instead of a rebuild of the test targets.
 """
 
 import argparse
 import difflib
+import json
 import os
 import random
+import shlex
 import shutil
 import signal
 import subprocess
@@ -54,6 +60,13 @@ TARGETS = {
         SAMPLER_TARGETS, r"^(PartialSampleSets|Unbiasedness|SamplerContract|Stratified)"),
 }
 
+# header -> a translation unit that includes it, for the syntax check
+INCLUDED_BY = {
+    "renderer/render/bsdf.h": "renderer/render/bsdf.cpp",
+    "renderer/render/sampling_math.h": "renderer/render/lights.cpp",
+    "renderer/render/dimensions.h": "renderer/render/path_tracer.cpp",
+}
+
 
 def run(command, timeout):
     """(exit code, output) of a command from the repository root; a timeout counts as failure."""
@@ -72,6 +85,33 @@ def tests_pass(build_dir, regex, timeout):
     code, _ = run(["ctest", "--test-dir", str(build_dir), "-j2", "-R", regex,
                    "--timeout", str(timeout)], timeout=timeout * 20)
     return code == 0
+
+
+def syntax_checks(build_dir, files):
+    """file -> the argv that syntax-checks it: its translation unit's compile command from
+    compile_commands.json with -fsyntax-only (gcc then writes no object file)."""
+    database = build_dir / "compile_commands.json"
+    if not database.is_file():
+        sys.exit(f"mutation_cpp: {database} is missing: configure the build folder with CMake "
+                 "(the top-level CMakeLists.txt exports compile commands)")
+    commands = {Path(entry["file"]).resolve(): entry for entry in json.loads(database.read_text())}
+    checks = {}
+    for relative in files:
+        unit = (ROOT / INCLUDED_BY.get(relative, relative)).resolve()
+        if unit not in commands:
+            sys.exit(f"mutation_cpp: no compile command for {unit} in {database}")
+        entry = commands[unit]
+        argv = entry["arguments"] if "arguments" in entry else shlex.split(entry["command"])
+        checks[relative] = ([*argv, "-fsyntax-only"], entry["directory"])
+    return checks
+
+
+def compiles(check):
+    argv, directory = check
+    try:
+        return subprocess.run(argv, cwd=directory, capture_output=True, timeout=300).returncode == 0
+    except subprocess.TimeoutExpired:
+        return False
 
 
 def generate_mutants(source, folder):
@@ -102,6 +142,7 @@ def main():
     rng = random.Random(args.seed)
     tally = {"killed": 0, "survived": 0, "uncompilable": 0}
     survivors = []
+    checks = syntax_checks(args.build_dir, files)
     with tempfile.TemporaryDirectory() as folder:
         queues = {}
         for relative, (targets, regex) in files.items():
@@ -125,7 +166,7 @@ def main():
                 original = source.read_bytes()
                 try:
                     source.write_bytes(mutant.read_bytes())
-                    if not build(args.build_dir, targets):
+                    if not (compiles(checks[relative]) and build(args.build_dir, targets)):
                         tally["uncompilable"] += 1
                         continue
                     tested[relative] += 1
