@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Sets up, builds and runs every test: the C++ unit tests (CTest), the same under ASan+UBSan
-# with a bounded libFuzzer run of each harness, ruff over the runner and the tests, then the
-# runner's and the end-to-end tests (pytest). Exits non-zero if anything fails.
+# with a bounded libFuzzer run of each harness, ruff over the runner and the tests, mypy --strict
+# over the runner's package, then the runner's and the end-to-end tests (pytest).
+# Exits non-zero if anything fails.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -14,6 +15,9 @@ bash scripts/sanitize-and-fuzz.sh
 
 echo "== lint of the runner and the tests (ruff, rules in runner/pyproject.toml)"
 .venv/bin/ruff check --config runner/pyproject.toml runner tests
+
+echo "== type check of the runner (mypy --strict, files and settings in runner/pyproject.toml)"
+.venv/bin/mypy --config-file runner/pyproject.toml
 
 echo "== runner and end-to-end tests (pytest)"
 .venv/bin/pytest -q runner/tests tests
