@@ -3,21 +3,29 @@ starting from the renderer's canonical form of the job."""
 
 import hashlib
 import json
+import os
 import subprocess
+from collections.abc import Callable
+from typing import Any
+
+# A parsed JSON value and a JSON object (a job, a config, a renderer's result). Any is the honest
+# type of what json.loads returns; the renderer and the config checks own the shapes inside.
+Json = Any
+JsonObject = dict[str, Any]
 
 
-def canonical_json(value) -> str:
+def canonical_json(value: Json) -> str:
     """Sorted keys, no whitespace, UTF-8 text: equal values give equal strings."""
     return json.dumps(value, sort_keys=True, separators=(",", ":"), ensure_ascii=False)
 
 
-def digest(value) -> str:
+def digest(value: Json) -> str:
     """128-bit SHA-256 prefix (hex) of a value's canonical JSON: short enough for file names,
     far too long to collide among the jobs of any study."""
     return hashlib.sha256(canonical_json(value).encode()).hexdigest()[:32]
 
 
-def file_checksum(path) -> str:
+def file_checksum(path: str | os.PathLike[str]) -> str:
     """Full SHA-256 of a file's bytes, as stored beside every image the runner keeps."""
     sha = hashlib.sha256()
     with open(path, "rb") as stream:
@@ -26,7 +34,7 @@ def file_checksum(path) -> str:
     return sha.hexdigest()
 
 
-def get_path(tree: dict, dotted: str, default=None):
+def get_path(tree: JsonObject, dotted: str, default: Json = None) -> Json:
     """tree["a"]["b"] for "a.b", or default when any step is missing."""
     node = tree
     for part in dotted.split("."):
@@ -36,7 +44,7 @@ def get_path(tree: dict, dotted: str, default=None):
     return node
 
 
-def set_path(tree: dict, dotted: str, value) -> None:
+def set_path(tree: JsonObject, dotted: str, value: Json) -> None:
     """tree["a"]["b"] = value for "a.b", creating the objects on the way."""
     *parents, leaf = dotted.split(".")
     node = tree
@@ -45,9 +53,9 @@ def set_path(tree: dict, dotted: str, value) -> None:
     node[leaf] = value
 
 
-def flatten(tree: dict, prefix: str = "") -> dict:
+def flatten(tree: JsonObject, prefix: str = "") -> JsonObject:
     """{"a": {"b": 1}} -> {"a.b": 1}; objects become dotted paths, everything else is a leaf."""
-    flat = {}
+    flat: JsonObject = {}
     for key, value in tree.items():
         path = f"{prefix}{key}"
         if isinstance(value, dict) and value:
@@ -57,9 +65,9 @@ def flatten(tree: dict, prefix: str = "") -> dict:
     return flat
 
 
-def deep_merge(base: dict, overlay: dict) -> dict:
+def deep_merge(base: JsonObject, overlay: JsonObject) -> JsonObject:
     """A copy of base with overlay's keys applied; nested objects merge, other values replace."""
-    merged = json.loads(json.dumps(base))
+    merged: JsonObject = json.loads(json.dumps(base))
     for key, value in overlay.items():
         if isinstance(value, dict) and isinstance(merged.get(key), dict):
             merged[key] = deep_merge(merged[key], value)
@@ -73,11 +81,15 @@ def deep_merge(base: dict, overlay: dict) -> dict:
 RENDER_ONLY_KEYS = ("threads", "output", "reference")
 
 
-def renderer_canonicalizer(renderer: str):
+# jobs -> their canonical forms (None for an invalid job)
+Canonicalizer = Callable[[list[JsonObject]], list[JsonObject | None]]
+
+
+def renderer_canonicalizer(renderer: str) -> Canonicalizer:
     """jobs -> `mcrt-render canonical` of each (None for an invalid one), in one process: the
     renderer owns every default, so the runner never restates them."""
 
-    def canonicalize(jobs: list[dict]) -> list[dict | None]:
+    def canonicalize(jobs: list[JsonObject]) -> list[JsonObject | None]:
         if not jobs:
             return []
         completed = subprocess.run([renderer, "canonical", "-"], input=json.dumps(jobs),

@@ -13,9 +13,11 @@ import json
 import math
 import os
 import re
+from collections.abc import Callable, Iterator
 from dataclasses import dataclass, field
 from pathlib import Path
 
+from .canonical import Json, JsonObject
 from .json_depth import nesting_depth_error
 from .quoting import quote
 from .scene_bundle import SceneBundle, load_scene_bundle
@@ -70,13 +72,14 @@ EXPECTATION_OPTIONAL_BY_TYPE = {"slope": {"metric"}, "equal_time": {"metric"},
                                 "unbiased": {"max_bias_percent", "power"}}
 
 
-def _named_algorithms(expectation: dict) -> list[tuple[str, str]]:
-    named = [(key, expectation[key]) for key in ("algorithm", "than") if key in expectation]
+def _named_algorithms(expectation: JsonObject) -> list[tuple[str, str]]:
+    named: list[tuple[str, str]] = [(key, expectation[key]) for key in ("algorithm", "than")
+                                    if key in expectation]
     named += [(f"among[{i}]", name) for i, name in enumerate(expectation.get("among") or [])]
     return named
 
 
-def expectation_errors(expectations, labels: list[str] | None) -> list[str]:
+def expectation_errors(expectations: Json, labels: list[str] | None) -> list[str]:
     """Every problem of a config's `expectations`, as "expectations[i].key: message". With
     labels (the study's algorithm labels), names that match none of them are errors too."""
     if expectations is None:
@@ -134,11 +137,11 @@ def expectation_errors(expectations, labels: list[str] | None) -> list[str]:
     return errors
 
 
-def _is_number_in(value, low: float, high: float) -> bool:
+def _is_number_in(value: Json, low: float, high: float) -> bool:
     return isinstance(value, int | float) and not isinstance(value, bool) and low < value < high
 
 
-def slope_range_errors(slope_range) -> list[str]:
+def slope_range_errors(slope_range: Json) -> list[str]:
     """A config's optional `slope_range`: [lowest N, highest N] of the slope fit."""
     if slope_range is None or (isinstance(slope_range, list) and len(slope_range) == 2 and all(
             isinstance(v, int) and not isinstance(v, bool) for v in slope_range)
@@ -159,12 +162,12 @@ class ConfigError(Exception):
 @dataclass
 class ReferenceRecipe:
     spp: int
-    sampler: dict
+    sampler: JsonObject
     chunks: int
     seed_base: int
     scene: str | None = None   # absolute path of the scene it renders, when not the job's
 
-    def as_json(self) -> dict:
+    def as_json(self) -> JsonObject:
         """The recipe as identities and the store see it; `scene` is not in it: the reference's
         identity holds that scene's content digest instead (references.plan_reference)."""
         return {"spp": self.spp, "sampler": self.sampler, "chunks": self.chunks,
@@ -184,14 +187,14 @@ class Study:
     name: str
     claim: str
     path: Path
-    base_job: dict
-    axes: dict[str, list]
-    variants: list[dict]
+    base_job: JsonObject
+    axes: dict[str, list[Json]]
+    variants: list[JsonObject]
     seeds: list[int]
     reference: ReferenceRecipe
     algorithm_keys: list[str]
     scenes: dict[str, SceneBundle]   # absolute path -> bundle: every job's and reference's scene
-    raw: dict = field(repr=False)
+    raw: JsonObject = field(repr=False)
     cost: CostRecipe | None = None
     metric: str = DEFAULT_RANKING_METRIC
 
@@ -200,24 +203,24 @@ class Study:
         """The first scene (the only one unless `scene` is an axis)."""
         return next(iter(self.scenes.values()))
 
-    def scene_of(self, job: dict) -> SceneBundle:
+    def scene_of(self, job: JsonObject) -> SceneBundle:
         return self.scenes[job["scene"]]
 
 
-def _is_int(value) -> bool:
+def _is_int(value: Json) -> bool:
     return isinstance(value, int) and not isinstance(value, bool)
 
 
-def _describe(value) -> str:
+def _describe(value: Json) -> str:
     return quote(value)
 
 
-def _check_spp(where: str, value, errors: list[str]) -> None:
+def _check_spp(where: str, value: Json, errors: list[str]) -> None:
     if not (_is_int(value) and 1 <= value <= MAX_SPP):
         errors.append(f"{where}: expected an integer in 1..{MAX_SPP}, got {_describe(value)}")
 
 
-def _check_resolution(where: str, value, errors: list[str]) -> None:
+def _check_resolution(where: str, value: Json, errors: list[str]) -> None:
     if not (isinstance(value, list) and len(value) == 2
             and all(_is_int(v) and 1 <= v <= 16384 for v in value)):
         errors.append(f"{where}: expected [width, height], integers 1..16384, got "
@@ -225,10 +228,11 @@ def _check_resolution(where: str, value, errors: list[str]) -> None:
 
 
 # The job keys the runner itself relies on (planning, estimates, reports), checked here.
-RUNNER_CHECKED = {"spp": _check_spp, "resolution": _check_resolution}
+RUNNER_CHECKED: dict[str, Callable[[str, Json, list[str]], None]] = {
+    "spp": _check_spp, "resolution": _check_resolution}
 
 
-def _check_job_fragment(where: str, fragment: dict, errors: list[str]) -> None:
+def _check_job_fragment(where: str, fragment: JsonObject, errors: list[str]) -> None:
     """Runner-owned keys and the keys in RUNNER_CHECKED, in a partial job."""
     for key, value in fragment.items():
         if key in RUNNER_OWNED:
@@ -237,14 +241,14 @@ def _check_job_fragment(where: str, fragment: dict, errors: list[str]) -> None:
             RUNNER_CHECKED[key](f"{where}.{key}", value, errors)
 
 
-def _check_axes(axes, errors: list[str]) -> dict[str, list]:
+def _check_axes(axes: Json, errors: list[str]) -> dict[str, list[Json]]:
     if axes is None:
         return {}
     if not isinstance(axes, dict):
         errors.append(f"axes: expected an object of job key path -> list of values, got "
                       f"{_describe(axes)}")
         return {}
-    valid = {}
+    valid: dict[str, list[Json]] = {}
     for path, values in axes.items():
         where = f"axes.{path}"
         parts = path.split(".")
@@ -270,14 +274,15 @@ def _check_axes(axes, errors: list[str]) -> dict[str, list]:
     return valid
 
 
-def _check_variants(variants, axes: dict, errors: list[str]) -> list[dict]:
+def _check_variants(variants: Json, axes: dict[str, list[Json]], errors: list[str]
+                    ) -> list[JsonObject]:
     if variants is None:
         return []
     if not isinstance(variants, list) or not variants:
         errors.append(f"variants: expected a non-empty list of objects, got "
                       f"{_describe(variants)}")
         return []
-    names = set()
+    names: set[Json] = set()   # a bad name too: each is reported once
     for index, variant in enumerate(variants):
         where = f"variants[{index}]"
         if not isinstance(variant, dict):
@@ -303,14 +308,14 @@ def _check_variants(variants, axes: dict, errors: list[str]) -> list[dict]:
     return variants
 
 
-def _fragment_paths(fragment: dict, prefix: str = ""):
+def _fragment_paths(fragment: JsonObject, prefix: str = "") -> Iterator[str]:
     for key, value in fragment.items():
         if isinstance(value, dict) and value:
             yield from _fragment_paths(value, f"{prefix}{key}.")
         yield f"{prefix}{key}"
 
 
-def _check_seeds(seeds, seed_base: int, errors: list[str]) -> list[int]:
+def _check_seeds(seeds: Json, seed_base: int, errors: list[str]) -> list[int]:
     if not (isinstance(seeds, list) and seeds):
         errors.append(f"seeds: expected a non-empty list of integers >= 0, got {_describe(seeds)}")
         return []
@@ -323,8 +328,8 @@ def _check_seeds(seeds, seed_base: int, errors: list[str]) -> list[int]:
     return seeds
 
 
-def _check_reference(reference, config_path: Path, scenes: dict, errors: list[str]
-                     ) -> ReferenceRecipe | None:
+def _check_reference(reference: Json, config_path: Path, scenes: dict[str, SceneBundle],
+                     errors: list[str]) -> ReferenceRecipe | None:
     if not isinstance(reference, dict):
         errors.append(f"reference: expected an object {{spp, sampler, chunks}}, got "
                       f"{_describe(reference)}")
@@ -332,7 +337,9 @@ def _check_reference(reference, config_path: Path, scenes: dict, errors: list[st
     for key in sorted(set(reference) - REFERENCE_KEYS):
         errors.append(f"reference.{key}: unknown key (expected one of "
                       f"{', '.join(sorted(REFERENCE_KEYS))})")
-    spp, chunks = reference.get("spp"), reference.get("chunks", 2)
+    # Json until checked: a bad value is reported, and the recipe is then never used
+    spp: Json = reference.get("spp")
+    chunks = reference.get("chunks", 2)
     sampler = reference.get("sampler", {"type": "independent"})
     seed_base = reference.get("seed_base", DEFAULT_SEED_BASE)
     _check_spp("reference.spp", spp, errors)
@@ -354,7 +361,7 @@ def _check_reference(reference, config_path: Path, scenes: dict, errors: list[st
     return ReferenceRecipe(spp, sampler, chunks, seed_base, scene)
 
 
-def _baseline_errors(baseline, algorithm_keys: list[str], suite: bool) -> list[str]:
+def _baseline_errors(baseline: Json, algorithm_keys: list[str], suite: bool) -> list[str]:
     """A config's `baseline`: {algorithm key: value}, e.g. {"sampler": {"type": "independent"}}
     or {"variant": "adaptive"}; the keys are the study's algorithm keys. Whether it picks out
     exactly one algorithm is checked against the planned jobs (suites.baseline_job_errors)."""
@@ -369,7 +376,7 @@ def _baseline_errors(baseline, algorithm_keys: list[str], suite: bool) -> list[s
             if key not in algorithm_keys]
 
 
-def _check_cost(cost, errors: list[str]) -> CostRecipe | None:
+def _check_cost(cost: Json, errors: list[str]) -> CostRecipe | None:
     if cost is None:
         return None
     if not isinstance(cost, dict):
@@ -377,7 +384,9 @@ def _check_cost(cost, errors: list[str]) -> CostRecipe | None:
         return None
     for key in sorted(set(cost) - COST_KEYS):
         errors.append(f"cost.{key}: unknown key (expected one of {', '.join(sorted(COST_KEYS))})")
-    spp, repeats, cpu = cost.get("spp"), cost.get("repeats", DEFAULT_COST_REPEATS), cost.get("cpu")
+    # Json until checked: a bad value is reported, and the recipe is then never used
+    spp: Json = cost.get("spp")
+    repeats, cpu = cost.get("repeats", DEFAULT_COST_REPEATS), cost.get("cpu")
     _check_spp("cost.spp", spp, errors)
     # Three at least: a median of two is their mean, as sensitive to one slow render as any.
     if not (_is_int(repeats) and 3 <= repeats <= 1000):
@@ -389,7 +398,8 @@ def _check_cost(cost, errors: list[str]) -> CostRecipe | None:
     return CostRecipe(spp, repeats, cpu)
 
 
-def _check_algorithm(algorithm, axes: dict, variants: list, errors: list[str]) -> list[str]:
+def _check_algorithm(algorithm: Json, axes: dict[str, list[Json]], variants: list[JsonObject],
+                     errors: list[str]) -> list[str]:
     # The scene is what a suite ranks algorithms across, never part of one.
     varying = [path for path in axes if path not in ("spp", "scene")] + (
         ["variant"] if variants else [])
@@ -405,11 +415,12 @@ def _check_algorithm(algorithm, axes: dict, variants: list, errors: list[str]) -
     return algorithm
 
 
-def check_scenes(entries: list[tuple[str, object]], config_path: Path, errors: list[str]
+def check_scenes(entries: list[tuple[str, Json]], config_path: Path, errors: list[str]
                  ) -> dict[str, SceneBundle]:
     """(config key path, scene value) pairs -> {absolute path: bundle}. Reports name scenes by
     their file stem, so two scenes of a study may not share one."""
-    bundles, stems = {}, {}
+    bundles: dict[str, SceneBundle] = {}
+    stems: dict[str, str] = {}   # file stem -> the config key that named it
     for where, value in entries:
         if not isinstance(value, str):
             errors.append(f"{where}: expected the path of a .gltf/.glb file, got "
@@ -428,13 +439,13 @@ def check_scenes(entries: list[tuple[str, object]], config_path: Path, errors: l
     return bundles
 
 
-def _check_metric(metric, errors: list[str]) -> str:
+def _check_metric(metric: Json, errors: list[str]) -> str:
     if metric is None:
         return DEFAULT_RANKING_METRIC
     if metric not in RANKING_METRICS:
         errors.append(f"metric: expected one of {', '.join(RANKING_METRICS)}, got "
                       f"{_describe(metric)}")
-    return metric
+    return str(metric)
 
 
 def resolve_scene(config_path: Path, scene: str) -> Path:
@@ -444,7 +455,7 @@ def resolve_scene(config_path: Path, scene: str) -> Path:
     return path if path.is_absolute() else (config_path.parent / path)
 
 
-def _check_common(raw: dict, keys: set[str], errors: list[str]) -> None:
+def _check_common(raw: JsonObject, keys: set[str], errors: list[str]) -> None:
     """What every kind of study has: known keys, a name, a claim, the verdict's keys."""
     for key in sorted(set(raw) - keys):
         errors.append(f"{key}: unknown key (expected one of {', '.join(sorted(keys))})")
@@ -459,11 +470,10 @@ def _check_common(raw: dict, keys: set[str], errors: list[str]) -> None:
         raw.get("slope_range"))
 
 
-def parse_study(raw, config_path: Path) -> Study:
+def parse_study(raw: JsonObject, config_path: Path) -> Study:
     """Validates a parsed render-study config; raises ConfigError listing every problem."""
     errors: list[str] = []
     _check_common(raw, STUDY_KEYS, errors)
-    name, claim = raw.get("name"), raw.get("claim")
     base_job = raw.get("base_job")
     if not isinstance(base_job, dict):
         errors.append(f"base_job: expected an object of job keys (docs/job.md), got "
@@ -492,12 +502,13 @@ def parse_study(raw, config_path: Path) -> Study:
                       "per spp)")
     if errors:
         raise ConfigError(errors)
-    return Study(name, claim, config_path, base_job, axes, variants, seeds, reference,
+    assert reference is not None   # else _check_reference reported it
+    return Study(raw["name"], raw["claim"], config_path, base_job, axes, variants, seeds, reference,
                  algorithm_keys, scenes, raw, cost, metric)
 
 
-def _check_study_scenes(base_job: dict, axes: dict, config_path: Path, errors: list[str]
-                        ) -> dict[str, SceneBundle]:
+def _check_study_scenes(base_job: JsonObject, axes: dict[str, list[Json]], config_path: Path,
+                        errors: list[str]) -> dict[str, SceneBundle]:
     """The jobs' scenes: base_job.scene, or the values of axes.scene (a suite), not both."""
     if "scene" in axes:
         if "scene" in base_job:
@@ -525,15 +536,16 @@ class IntegrationStudy:
     claim: str
     path: Path
     integrands: list[str]
-    samplers: list[dict]
+    samplers: list[JsonObject]
     counts: list[int]
     trials: int
     seeds: list[int]
     slope_range: tuple[int, int] | None
-    raw: dict = field(repr=False)
+    raw: JsonObject = field(repr=False)
 
 
-def _list_of(raw: dict, key: str, check, errors: list[str]) -> list:
+def _list_of(raw: JsonObject, key: str, check: Callable[[Json], str | None], errors: list[str]
+             ) -> list[Json]:
     values = raw.get(key)
     if not (isinstance(values, list) and values):
         errors.append(f"{key}: expected a non-empty list")
@@ -545,7 +557,7 @@ def _list_of(raw: dict, key: str, check, errors: list[str]) -> list:
     return values
 
 
-def _integration_sampler_problem(value) -> str | None:
+def _integration_sampler_problem(value: Json) -> str | None:
     if not (isinstance(value, dict) and isinstance(value.get("type"), str)):
         return "expected a sampler object with a `type` (docs/samplers.md)"
     unknown = sorted(set(value) - INTEGRATION_SAMPLER_KEYS)
@@ -554,7 +566,7 @@ def _integration_sampler_problem(value) -> str | None:
     return f"unknown key {quote(unknown[0])} (integrate takes type and randomize)"
 
 
-def parse_integration_study(raw: dict, config_path: Path) -> IntegrationStudy:
+def parse_integration_study(raw: JsonObject, config_path: Path) -> IntegrationStudy:
     """Validates an integration-study config; the renderer judges integrand and sampler names
     (job_check). Raises ConfigError listing every problem."""
     errors: list[str] = []
@@ -577,7 +589,7 @@ def parse_integration_study(raw: dict, config_path: Path) -> IntegrationStudy:
                             trials, seeds, tuple(slope_range) if slope_range else None, raw)
 
 
-def parse_any_study(raw, config_path: Path) -> "Study | IntegrationStudy":
+def parse_any_study(raw: Json, config_path: Path) -> "Study | IntegrationStudy":
     if not isinstance(raw, dict):
         raise ConfigError([f"{config_path}: expected a JSON object at the top level"])
     if raw.get("kind", "render") == INTEGRATE_KIND:
@@ -588,18 +600,18 @@ def parse_any_study(raw, config_path: Path) -> "Study | IntegrationStudy":
     return parse_study(raw, config_path)
 
 
-def load_study(config_path) -> "Study | IntegrationStudy":
-    config_path = Path(config_path).resolve()
+def load_study(config_path: str | os.PathLike[str]) -> "Study | IntegrationStudy":
+    path = Path(config_path).resolve()
     try:
-        text = config_path.read_text()
+        text = path.read_text()
     except FileNotFoundError:
-        raise ConfigError([f"{config_path}: config file does not exist"]) from None
+        raise ConfigError([f"{path}: config file does not exist"]) from None
     depth_problem = nesting_depth_error(text)
     if depth_problem:
-        raise ConfigError([f"{config_path}: {depth_problem}"])
+        raise ConfigError([f"{path}: {depth_problem}"])
     try:
         raw = json.loads(text)
     except json.JSONDecodeError as error:
-        raise ConfigError([f"{config_path}: not JSON (line {error.lineno}, column "
+        raise ConfigError([f"{path}: not JSON (line {error.lineno}, column "
                            f"{error.colno}: {error.msg})"]) from None
-    return parse_any_study(raw, config_path)
+    return parse_any_study(raw, path)

@@ -10,28 +10,34 @@ Algorithm labels name the canonical values, showing only what differs from the d
 import copy
 import itertools
 import json
-from collections.abc import Callable
+from collections.abc import Iterator
 from dataclasses import dataclass
 
-from .canonical import deep_merge, digest, flatten, get_path, set_path
+from .canonical import (
+    Canonicalizer,
+    Json,
+    JsonObject,
+    deep_merge,
+    digest,
+    flatten,
+    get_path,
+    set_path,
+)
 from .config import Study, resolve_scene
-
-# jobs -> their canonical forms (None for an invalid job), e.g. canonical.renderer_canonicalizer
-Canonicalizer = Callable[[list[dict]], list[dict | None]]
 
 
 @dataclass(frozen=True)
 class PlannedJob:
-    job: dict                     # the job without runner-owned keys; scene is an absolute path
+    job: JsonObject               # the job without runner-owned keys; scene is an absolute path
     variant: str | None
     algorithm: str                # label of the algorithm in reports
     spp: int
     seed: int
-    provenance: dict              # job key path -> the config key path it came from
+    provenance: dict[str, str]    # job key path -> the config key path it came from
     kind: str = "study"           # the jobs table's kind: 'study' (a render) or 'integration'
 
 
-def job_identity(job: dict, scene_digest: str, renderer_version: str,
+def job_identity(job: JsonObject, scene_digest: str, renderer_version: str,
                  reference_identity: str | None) -> str:
     # An integration job has no scene (scene_digest "").
     content = dict(job, scene=f"sha256:{scene_digest}") if scene_digest else job
@@ -39,7 +45,7 @@ def job_identity(job: dict, scene_digest: str, renderer_version: str,
                    "reference": reference_identity})
 
 
-def describe_value(value, default=None) -> str:
+def describe_value(value: Json, default: Json = None) -> str:
     """Short text for a value in an algorithm label: {"type": "sobol", "randomize": "none"}
     -> sobol(randomize=none). With `default` (the same object with only the defaults), keys
     equal to the default are left out: {"type": "sobol", "randomize": "owen"} -> sobol."""
@@ -54,7 +60,7 @@ def describe_value(value, default=None) -> str:
     return json.dumps(value)
 
 
-def _default_probe(job: dict, key: str) -> dict:
+def _default_probe(job: JsonObject, key: str) -> JsonObject:
     """The job with the object at `key` reduced to its type: canonicalized, it shows the
     defaults the object's other keys are compared with in its label."""
     value = get_path(job, key)
@@ -63,7 +69,7 @@ def _default_probe(job: dict, key: str) -> dict:
     return probe
 
 
-def _label(study: Study, job: dict, defaults: dict, variant: str | None) -> str:
+def _label(study: Study, job: JsonObject, defaults: JsonObject, variant: str | None) -> str:
     parts = []
     for key in study.algorithm_keys:
         if key == "variant":
@@ -74,7 +80,7 @@ def _label(study: Study, job: dict, defaults: dict, variant: str | None) -> str:
     return " ".join(parts) or "all"
 
 
-def _composed_jobs(study: Study):
+def _composed_jobs(study: Study) -> Iterator[tuple[JsonObject, str | None, dict[str, str]]]:
     """(job without seed, variant name, provenance) for every variant x axis choice."""
     axis_paths = list(study.axes)
     for variant_index, variant in enumerate(study.variants or [None]):
@@ -88,7 +94,7 @@ def _composed_jobs(study: Study):
                 set_path(job, path, copy.deepcopy(value))
                 provenance[path] = f"axes.{path}[{index}]"
             job["scene"] = str(resolve_scene(study.path, job["scene"]).resolve())
-            yield job, variant and variant["name"], provenance
+            yield job, variant["name"] if variant else None, provenance
 
 
 def expand_jobs(study: Study, canonicalize: Canonicalizer) -> list[PlannedJob]:
@@ -100,7 +106,7 @@ def expand_jobs(study: Study, canonicalize: Canonicalizer) -> list[PlannedJob]:
     probes = [(index, key, _default_probe(job, key)) for index, (job, _, _) in enumerate(composed)
               for key in object_keys if isinstance(get_path(job, key), dict)]
     canonical = canonicalize([job for job, _, _ in composed] + [probe for _, _, probe in probes])
-    defaults: list[dict] = [{} for _ in composed]
+    defaults: list[JsonObject] = [{} for _ in composed]
     for (index, key, _), probe in zip(probes, canonical[len(composed):], strict=True):
         if probe is not None:
             defaults[index][key] = get_path(probe, key)
@@ -115,7 +121,7 @@ def expand_jobs(study: Study, canonicalize: Canonicalizer) -> list[PlannedJob]:
     return planned
 
 
-def config_key_path(provenance: dict, where: str) -> str:
+def config_key_path(provenance: dict[str, str], where: str) -> str:
     """Maps a renderer's error location (a job key path) back to where the config set it:
     the longest provenance entry that is `where` or a parent of it, else base_job."""
     for path in sorted(provenance, key=len, reverse=True):

@@ -16,11 +16,11 @@ import numpy as np
 from tqdm import tqdm
 
 from . import exr
-from .canonical import file_checksum
+from .canonical import Canonicalizer, file_checksum
 from .config import IntegrationStudy, ReferenceRecipe, Study
 from .executors import Executor
 from .integrate_study import IntegrationTask, expand_points, run_integration_task
-from .jobs import Canonicalizer, PlannedJob, expand_jobs, job_identity
+from .jobs import PlannedJob, expand_jobs, job_identity
 from .paths import ResultsFolder, ResultsUnwritable, publish_bytes
 from .references import ReferencePlan, merge_reference, plan_reference
 from .store import Store, runner_token
