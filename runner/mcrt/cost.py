@@ -13,6 +13,7 @@ import sys
 import time
 from dataclasses import dataclass
 
+from .canonical import JsonObject
 from .jobs import job_identity
 from .measurements import scene_label
 from .scene_bundle import SceneBundle
@@ -26,7 +27,7 @@ class CostJob:
     scene: str          # file stem
     algorithm: str
     identity: str
-    job: dict           # without the scene path (the bundle carries it)
+    job: JsonObject     # without the scene path (the bundle carries it)
     bundle: SceneBundle
 
 

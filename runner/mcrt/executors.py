@@ -6,7 +6,10 @@ import concurrent.futures
 import os
 import sys
 from collections.abc import Callable, Iterable, Iterator
-from typing import Any, Protocol, runtime_checkable
+from typing import TYPE_CHECKING, Any, Protocol, runtime_checkable
+
+if TYPE_CHECKING:   # imported when a DaskExecutor is made: `mcrt` starts without it
+    import distributed
 
 DEFAULT_WORKER_WAIT_S = 60.0   # how long `mcrt run --executor dask` waits for a first worker
 
@@ -32,13 +35,14 @@ class LocalExecutor:
         self.workers = workers
         self._pool = concurrent.futures.ThreadPoolExecutor(max_workers=workers)
 
-    def submit(self, function, *args):
+    def submit(self, function: Callable[..., Any], *args: Any) -> concurrent.futures.Future[Any]:
         return self._pool.submit(function, *args)
 
-    def as_completed(self, futures):
+    def as_completed(self, futures: Iterable[concurrent.futures.Future[Any]]
+                     ) -> Iterator[concurrent.futures.Future[Any]]:
         return concurrent.futures.as_completed(futures)
 
-    def close(self):
+    def close(self) -> None:
         self._pool.shutdown(wait=False, cancel_futures=True)
 
 
@@ -65,14 +69,15 @@ class DaskExecutor:
         cores = sum(self._client.nthreads().values())
         self.workers = workers or cores
 
-    def submit(self, function, *args):
+    def submit(self, function: Callable[..., Any], *args: Any) -> "distributed.Future[Any]":
         # pure=False: a rerun of the same task must really run again (e.g. --retry).
         return self._client.submit(function, *args, pure=False)
 
-    def as_completed(self, futures):
+    def as_completed(self, futures: Iterable["distributed.Future[Any]"]
+                     ) -> Iterator["distributed.Future[Any]"]:
         return self._distributed.as_completed(futures)
 
-    def close(self):
+    def close(self) -> None:
         self._client.close()
 
 

@@ -2,16 +2,19 @@
 single channels such as the renderer's emitter_fraction (docs/job.md) as (height, width)."""
 
 import io
+import os
 
 import numpy as np
 import OpenEXR
 
+# An EXR file: its path, or its bytes (as a worker hands them back).
+ExrSource = str | os.PathLike[str] | bytes | bytearray
 
-def read_rgb(source) -> np.ndarray:
+
+def read_rgb(source: ExrSource) -> np.ndarray:
     """R, G, B of an EXR file (path or bytes) as float32 (height, width, 3)."""
-    if isinstance(source, bytes | bytearray):
-        source = io.BytesIO(source)
-    with OpenEXR.File(source, separate_channels=True) as image:
+    stream = io.BytesIO(source) if isinstance(source, bytes | bytearray) else source
+    with OpenEXR.File(stream, separate_channels=True) as image:
         channels = image.channels()
         missing = [name for name in "RGB" if name not in channels]
         if missing:
@@ -19,11 +22,11 @@ def read_rgb(source) -> np.ndarray:
         return np.stack([channels[name].pixels.astype(np.float32) for name in "RGB"], axis=-1)
 
 
-def read_channel(source, name: str) -> np.ndarray | None:
+def read_channel(source: ExrSource, name: str) -> np.ndarray | None:
     """Channel `name` of an EXR file (path or bytes) as float32 (height, width); None if the
     file has no such channel."""
-    source = io.BytesIO(source) if isinstance(source, bytes | bytearray) else str(source)
-    with OpenEXR.File(source, separate_channels=True) as image:
+    stream = io.BytesIO(source) if isinstance(source, bytes | bytearray) else str(source)
+    with OpenEXR.File(stream, separate_channels=True) as image:
         channel = image.channels().get(name)
         return None if channel is None else channel.pixels.astype(np.float32)
 

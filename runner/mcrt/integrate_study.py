@@ -8,6 +8,7 @@ as renders (study_run.py). This module turns points into jobs and rows into Meas
 import math
 from dataclasses import dataclass
 
+from .canonical import JsonObject
 from .config import IntegrationStudy
 from .jobs import PlannedJob, describe_value
 from .measurements import Measurements, SeedResult, aggregate
@@ -17,7 +18,7 @@ from .worker import STDERR_LIMIT, RenderOutcome, last_json_line, run_command
 KIND = "integration"   # the jobs table's kind
 
 
-def integration_command(job: dict, renderer: str) -> list[str]:
+def integration_command(job: JsonObject, renderer: str) -> list[str]:
     """The `mcrt-render integrate` command line of one integration job."""
     sampler = job["sampler"]
     flags = ["--sampler", sampler["type"]]
@@ -27,7 +28,7 @@ def integration_command(job: dict, renderer: str) -> list[str]:
             str(job["count"]), "--trials", str(job["trials"]), "--seed", str(job["seed"])]
 
 
-def algorithm_of(integrand: str, sampler: dict) -> str:
+def algorithm_of(integrand: str, sampler: JsonObject) -> str:
     return f"{integrand} {describe_value(sampler)}"
 
 
@@ -49,7 +50,7 @@ def expand_points(study: IntegrationStudy) -> list[PlannedJob]:
 @dataclass
 class IntegrationTask:
     job_id: int
-    job: dict
+    job: JsonObject
     renderer: str
     timeout_s: float | None
     renderer_version: str | None = None   # as RenderTask's: None = not checked

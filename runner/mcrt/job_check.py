@@ -6,19 +6,22 @@ job and means the runner never restates the renderer's rules."""
 
 import concurrent.futures
 import json
+from collections.abc import Iterator
 from dataclasses import dataclass
 
+from .canonical import Json, JsonObject
 from .config import IntegrationStudy
 from .integrate_study import IntegrationTask, run_integration_task
 from .jobs import config_key_path
 from .quoting import short
+from .scene_bundle import SceneBundle
 from .study_run import PlannedStudy
 from .worker import MESSAGE_LIMIT, RenderTask, run_render_task
 
 CHECK_RESOLUTION = [1, 1]
 
 
-def _probe_jobs(plan: PlannedStudy):
+def _probe_jobs(plan: PlannedStudy) -> Iterator[tuple[JsonObject, dict[str, str]]]:
     """(job, provenance) pairs: one per distinct job without its seed, one per reference."""
     first_seed = plan.study.seeds[0]
     for planned, _, _ in plan.jobs:
@@ -33,12 +36,12 @@ def _probe_jobs(plan: PlannedStudy):
 MAX_ERRORS_PER_JOB = 16
 
 
-def _without(job: dict, dotted: str) -> dict | None:
+def _without(job: JsonObject, dotted: str) -> JsonObject | None:
     """A copy of the job with the key at `dotted` removed (the renderer's default then
     applies), or None when the job has no such key."""
-    copy = json.loads(json.dumps(job))
+    copy: JsonObject = json.loads(json.dumps(job))
     *parents, leaf = dotted.split(".")
-    node = copy
+    node: Json = copy
     for part in parents:
         node = node.get(part) if isinstance(node, dict) else None
     if not isinstance(node, dict) or leaf not in node or dotted in ("scene", "spp"):
@@ -47,11 +50,12 @@ def _without(job: dict, dotted: str) -> dict | None:
     return copy
 
 
-def _probe(job: dict, provenance: dict, scene, renderer: str) -> tuple[list[str], list[str]]:
+def _probe(job: JsonObject, provenance: dict[str, str], scene: SceneBundle, renderer: str
+           ) -> tuple[list[str], list[str]]:
     """(errors, the scene's warnings). The renderer stops at a job's first bad key; to list them
     all, the bad key is dropped and the job tried again until it passes or the error is not a
     droppable key."""
-    errors = []
+    errors: list[str] = []
     probe = {key: value for key, value in job.items() if key != "scene"}
     probe["resolution"] = CHECK_RESOLUTION
     for _ in range(MAX_ERRORS_PER_JOB):
@@ -69,9 +73,10 @@ def _probe(job: dict, provenance: dict, scene, renderer: str) -> tuple[list[str]
             errors.append(f"base_job.scene: {message}")   # a file inside the scene
             break
         errors.append(f"{config_key_path(provenance, where)}: {message}")
-        probe = _without(probe, where)
-        if probe is None:
+        without = _without(probe, where)
+        if without is None:
             break
+        probe = without
     return errors, []
 
 
@@ -117,11 +122,12 @@ def _integration_errors(study: IntegrationStudy, renderer: str) -> list[str]:
 
 
 def check_jobs_with_renderer(plan: PlannedStudy, renderer: str, workers: int) -> JobCheck:
-    if isinstance(plan.study, IntegrationStudy):
-        return JobCheck(_integration_errors(plan.study, renderer), [])
+    study = plan.study
+    if isinstance(study, IntegrationStudy):
+        return JobCheck(_integration_errors(study, renderer), [])
     probes = list(_probe_jobs(plan))
     with concurrent.futures.ThreadPoolExecutor(max_workers=workers) as pool:
-        found = list(pool.map(lambda probe: _probe(*probe, plan.study.scene_of(probe[0]),
+        found = list(pool.map(lambda probe: _probe(probe[0], probe[1], study.scene_of(probe[0]),
                                                       renderer), probes))
     errors = list(dict.fromkeys(error for errors, _ in found for error in errors))
     warnings = list(dict.fromkeys(warning for _, warnings in found for warning in warnings))

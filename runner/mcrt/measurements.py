@@ -10,8 +10,10 @@ per-seed results."""
 import json
 import math
 import re
+import sqlite3
 import statistics
 from collections import defaultdict
+from collections.abc import Iterable, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -19,7 +21,7 @@ import numpy as np
 from scipy import stats
 
 from . import exr
-from .canonical import get_path
+from .canonical import JsonObject, get_path
 from .config import DEFAULT_RANKING_METRIC, METRICS
 from .store import Store
 
@@ -107,7 +109,7 @@ class Cell:
     bias: Bias | None       # None without per-seed mean errors
     time_s: float = math.nan   # what equal time means: the measured cost, else render_s
 
-    def __post_init__(self):
+    def __post_init__(self) -> None:
         if math.isnan(self.time_s):
             self.time_s = self.render_s
 
@@ -151,7 +153,7 @@ class Measurements:
     slopes: dict[tuple[str, str], Slope]      # (algorithm, metric) ->
     time_lines: dict[tuple[str, str], Line]   # (algorithm, metric) -> metric vs cell.time_s
     status_counts: dict[str, int] = field(default_factory=dict)
-    failures: list[dict] = field(default_factory=list)
+    failures: list[JsonObject] = field(default_factory=list)
     warnings: list[str] = field(default_factory=list)
     costs: dict[str, Cost] = field(default_factory=dict)   # algorithm -> its measured cost
 
@@ -188,7 +190,7 @@ class Measurements:
             costs={k: v for k, v in self.costs.items() if k in keep})
 
 
-def ranking_metric(config: dict) -> str:
+def ranking_metric(config: JsonObject) -> str:
     """The metric a study ranks and judges by: the config's `metric`, else the default."""
     return config.get("metric") or DEFAULT_RANKING_METRIC
 
@@ -197,7 +199,7 @@ def standard_error(values: list[float]) -> float:
     return statistics.stdev(values) / math.sqrt(len(values)) if len(values) > 1 else math.nan
 
 
-def log_log_fit(xs, ys) -> tuple[float, float] | None:
+def log_log_fit(xs: Sequence[float], ys: Sequence[float]) -> tuple[float, float] | None:
     """(slope, intercept) of least squares log y on log x over the positive pairs; None below
     two distinct x."""
     pairs = [(x, y) for x, y in zip(xs, ys, strict=True) if x > 0 and y > 0]
@@ -248,7 +250,8 @@ def _per_seed_slopes(results: list[SeedResult], metric: str,
     for r in results:
         if low <= r.spp <= high and r.metrics.get(metric) is not None:
             by_seed[r.seed].append(r)
-    slopes, spps = [], set()
+    slopes: list[float] = []
+    spps: set[int] = set()
     for members in by_seed.values():
         fit = log_log_fit([r.spp for r in members], [r.metrics[metric] for r in members])
         if fit:
@@ -314,12 +317,12 @@ def label_keys(label: str) -> list[str]:
     return re.findall(r"(?:^| )([\w.\[\]-]+)=", label)
 
 
-def scene_label(job: dict) -> str:
+def scene_label(job: JsonObject) -> str:
     """A scene's name in reports: its file's stem (config.check_scenes keeps them distinct)."""
     return Path(job["scene"]).stem
 
 
-def _axis_values(keys: list[str], job: dict, variant: str | None) -> dict[str, str]:
+def _axis_values(keys: list[str], job: JsonObject, variant: str | None) -> dict[str, str]:
     """The values of the label's keys, read from the stored job as jobs.algorithm_label does."""
     from .jobs import describe_value  # here: jobs imports config, which imports this module
 
@@ -327,8 +330,8 @@ def _axis_values(keys: list[str], job: dict, variant: str | None) -> dict[str, s
             else describe_value(get_path(job, key, "default")) for key in keys}
 
 
-def _references(rows) -> dict[str, Reference]:
-    references = {}
+def _references(rows: Iterable[sqlite3.Row]) -> dict[str, Reference]:
+    references: dict[str, Reference] = {}
     for row in rows:
         path = row["reference_path"]
         if path in references:
@@ -343,7 +346,7 @@ def _references(rows) -> dict[str, Reference]:
 
 
 def _noise_warnings(results: list[SeedResult]) -> list[str]:
-    smallest_mse = {}
+    smallest_mse: dict[Reference, float] = {}
     for r in results:
         if r.reference is not None and r.metrics.get("rmse") is not None:
             smallest_mse[r.reference] = min(smallest_mse.get(r.reference, math.inf),
@@ -358,7 +361,8 @@ def _noise_warnings(results: list[SeedResult]) -> list[str]:
     return warnings
 
 
-def _seed_result(row, algorithm: str, keys: list[str], reference: Reference) -> SeedResult:
+def _seed_result(row: sqlite3.Row, algorithm: str, keys: list[str], reference: Reference
+                 ) -> SeedResult:
     metrics = {name: row[name] for name in METRICS
                if name in row.keys() and row[name] is not None}
     if row["corrected_mse"] is not None:
@@ -374,7 +378,7 @@ def _seed_result(row, algorithm: str, keys: list[str], reference: Reference) -> 
                       math.nan if mean_error is None else mean_error, reference)
 
 
-def _costs(rows, scene: str | None, qualified: bool) -> dict[str, Cost]:
+def _costs(rows: Iterable[sqlite3.Row], scene: str | None, qualified: bool) -> dict[str, Cost]:
     """The stored cost timings of one scene (or, qualified, of all) -> a Cost per algorithm."""
     timings = defaultdict(list)
     for row in rows:

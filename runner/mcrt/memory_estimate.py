@@ -4,21 +4,25 @@ anything is queued."""
 
 import psutil
 
+from .canonical import JsonObject
+
 # renderer/image/film.h PixelSums: a sum and a sum of squares (two dvec3) and an int64 count.
 FILM_BYTES_PER_PIXEL = 56
 DEFAULT_RESOLUTION = (256, 256)   # docs/job.md
 
 
-def film_bytes(job: dict) -> int:
+def film_bytes(job: JsonObject) -> int:
+    width: int
+    height: int
     width, height = job.get("resolution", DEFAULT_RESOLUTION)
     return width * height * FILM_BYTES_PER_PIXEL
 
 
-def memory_warnings(jobs: list[dict], workers: int) -> list[str]:
+def memory_warnings(jobs: list[JsonObject], workers: int) -> list[str]:
     """One warning per resolution whose films, `workers` of them at once, exceed the memory."""
     total = psutil.virtual_memory().total
     at_once = max(1, min(workers, len(jobs)))
-    warnings = {}
+    warnings: dict[tuple[int, int], str] = {}   # (width, height) -> its warning
     for job in jobs:
         needed = film_bytes(job) * at_once
         if needed > total:

@@ -6,6 +6,7 @@ import contextlib
 import os
 import shutil
 import subprocess
+from collections.abc import Iterator
 from pathlib import Path
 
 DEFAULT_DB = Path("results") / "mcrt.sqlite"
@@ -45,7 +46,7 @@ class ResultsUnwritable(Exception):
 
 
 @contextlib.contextmanager
-def report_files_unwritable(db_path: Path, folder: Path):
+def report_files_unwritable(db_path: Path, folder: Path) -> Iterator[None]:
     """Plots, study pages and write-ups are made from the database after every result is
     recorded, so a full or read-only folder there costs only those files: one line names the
     file and how to write them again, instead of a traceback."""

@@ -3,12 +3,14 @@ of one standard error), RMSE vs render time, and an image strip of crops beside 
 with error heat maps, in the manner of the chapter's Fig. 15.3/15.4."""
 
 from pathlib import Path
+from typing import Any
 
 import matplotlib
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402  (the backend must be chosen first)
 import numpy as np  # noqa: E402
+from matplotlib.figure import Figure  # noqa: E402
 
 from . import exr  # noqa: E402
 from .measurements import Measurements  # noqa: E402
@@ -60,7 +62,8 @@ def plot_rmse_vs_time(m: Measurements, path: Path) -> Path:
 
 def _display(rgb: np.ndarray) -> np.ndarray:
     """Linear radiance to sRGB-ish display values (gamma 2.2, clamped); NaN-free by clamping."""
-    return np.clip(np.nan_to_num(rgb), 0.0, 1.0) ** (1 / 2.2)
+    display: np.ndarray = np.clip(np.nan_to_num(rgb), 0.0, 1.0) ** (1 / 2.2)
+    return display
 
 
 def _center_crop(image: np.ndarray) -> np.ndarray:
@@ -85,7 +88,7 @@ def plot_image_strip(store: Store, m: Measurements, path: Path) -> Path | None:
     for axis in grid.flat:
         axis.set_axis_off()
     for a, algorithm in enumerate(algorithms):
-        chosen = {}
+        chosen: dict[int, dict[str, Any]] = {}   # spp -> its database row
         for row in rows:
             if row["algorithm"] == algorithm and row["spp"] in levels:
                 best = chosen.get(row["spp"])
@@ -112,7 +115,7 @@ def plot_image_strip(store: Store, m: Measurements, path: Path) -> Path | None:
     return _save(figure, path)
 
 
-def _save(figure, path: Path) -> Path:
+def _save(figure: Figure, path: Path) -> Path:
     path.parent.mkdir(parents=True, exist_ok=True)
     figure.tight_layout()
     figure.savefig(path, dpi=110)

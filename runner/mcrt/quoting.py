@@ -13,7 +13,7 @@ def short(text: str, limit: int = QUOTE_LIMIT) -> str:
     return f"{text[:limit]}... ({len(text)} characters)"
 
 
-def quote(value) -> str:
+def quote(value: object) -> str:
     """A value as it appears in a message: strings in quotes, everything else as JSON, short."""
     if isinstance(value, str):
         return short(repr(value))

@@ -17,7 +17,7 @@ from dataclasses import dataclass
 import numpy as np
 from scipy import ndimage
 
-from .canonical import digest, flatten, set_path
+from .canonical import JsonObject, digest, flatten, set_path
 from .config import ReferenceRecipe
 
 IMAGE_INVARIANT_KEYS = ("sampler", "spp", "seed", "adaptive", "integrator.nee",
@@ -25,7 +25,7 @@ IMAGE_INVARIANT_KEYS = ("sampler", "spp", "seed", "adaptive", "integrator.nee",
                         "integrator.branching", "integrator.roulette")
 
 
-def converged_image_key(job: dict) -> dict:
+def converged_image_key(job: JsonObject) -> JsonObject:
     """The job's keys that change the converged image, as a flat {dotted path: value}."""
     return {path: value for path, value in flatten(job).items()
             if not any(path == key or path.startswith(key + ".") for key in IMAGE_INVARIANT_KEYS)}
@@ -34,7 +34,7 @@ def converged_image_key(job: dict) -> dict:
 @dataclass(frozen=True)
 class ReferencePlan:
     identity: str
-    image_key: dict               # flat converged-image key, scene as an absolute path
+    image_key: JsonObject               # flat converged-image key, scene as an absolute path
     recipe: ReferenceRecipe
 
     def chunk_spp(self, chunk_index: int) -> int:
@@ -42,9 +42,9 @@ class ReferencePlan:
         base, extra = divmod(self.recipe.spp, self.recipe.chunks)
         return base + (1 if chunk_index < extra else 0)
 
-    def chunk_job(self, chunk_index: int) -> dict:
+    def chunk_job(self, chunk_index: int) -> JsonObject:
         """Each chunk is an independent estimate: its own seed, far from the study's seeds."""
-        job = {}
+        job: JsonObject = {}
         for path, value in self.image_key.items():
             set_path(job, path, value)
         job.update(sampler=self.recipe.sampler, spp=self.chunk_spp(chunk_index),
@@ -52,7 +52,7 @@ class ReferencePlan:
         return job
 
 
-def plan_reference(job: dict, scene_digest: str, recipe: ReferenceRecipe,
+def plan_reference(job: JsonObject, scene_digest: str, recipe: ReferenceRecipe,
                    renderer_version: str) -> ReferencePlan:
     """`scene_digest` is the digest of the scene the reference renders: the job's own, or the
     recipe's `scene` (a transformed scene measured against the untransformed one)."""
@@ -82,9 +82,10 @@ def merge_emitter_fractions(fractions: list[np.ndarray | None],
     """The merged reference's emitter mask data (docs/job.md): each chunk's per-pixel fraction
     of camera samples that saw an emitter, weighted by its sample count like the image. None
     when a chunk has no such channel (a renderer before 0.3.0): then there is no mask."""
-    if any(fraction is None for fraction in fractions):
+    present = [fraction for fraction in fractions if fraction is not None]
+    if len(present) != len(fractions):
         return None
-    return np.average(np.stack(fractions).astype(np.float64), axis=0,
+    return np.average(np.stack(present).astype(np.float64), axis=0,
                       weights=np.asarray(counts, dtype=np.float64))
 
 

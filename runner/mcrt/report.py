@@ -8,6 +8,7 @@ import json
 import math
 from dataclasses import asdict, dataclass, field
 
+from .canonical import JsonObject
 from .measurements import Measurements, common_times, study_measurements, study_scenes
 from .store import Store
 from .suites import SuiteRow, baseline_algorithms, suite_ranking
@@ -36,7 +37,7 @@ class Table:
 @dataclass
 class Report:
     measurements: Measurements
-    expectations: list[dict] = field(default_factory=list)
+    expectations: list[JsonObject] = field(default_factory=list)
     outcomes: list[Outcome] = field(default_factory=list)
     verdict: str | None = None   # None: the config has no expectations
     # A scene suite: each scene's own report, and the ranking over scenes against the baseline.
@@ -49,7 +50,7 @@ class Report:
         return self.measurements.study
 
 
-def judged(measurements: Measurements, expectations: list[dict] | None) -> Report:
+def judged(measurements: Measurements, expectations: list[JsonObject] | None) -> Report:
     """The measurements with their verdict, when the config has expectations."""
     if not expectations:
         return Report(measurements)
@@ -65,7 +66,7 @@ def build_report(store: Store, study: str) -> Report:
     return _suite_report(store, study, config, scenes)
 
 
-def _suite_report(store: Store, study: str, config: dict, scenes: list[str]) -> Report:
+def _suite_report(store: Store, study: str, config: JsonObject, scenes: list[str]) -> Report:
     """Each expectation is judged on each scene (or on the one its `scene` names); the study's
     verdict is over all those outcomes."""
     expectations = config.get("expectations") or []
@@ -362,7 +363,7 @@ def _finite(value):
     return value
 
 
-def _records(table: Table) -> list[dict]:
+def _records(table: Table) -> list[JsonObject]:
     return [{c.key: v for c, v in zip(table.columns, row, strict=True)} for row in table.rows]
 
 

@@ -14,10 +14,12 @@ import json
 import posixpath
 import re
 import struct
+from collections.abc import Iterator
 from dataclasses import dataclass
 from pathlib import Path
 from urllib.parse import unquote
 
+from .canonical import Json, JsonObject
 from .json_depth import nesting_depth_error
 from .quoting import quote
 
@@ -66,7 +68,7 @@ def _glb_json(data: bytes) -> bytes:
     return data[20:20 + chunk_length]
 
 
-def _document(data: bytes) -> dict:
+def _document(data: bytes) -> JsonObject:
     text = (_glb_json(data) if data[:4] == GLB_MAGIC else data).decode("utf-8")
     problem = nesting_depth_error(text)
     if problem:
@@ -77,7 +79,7 @@ def _document(data: bytes) -> dict:
     return document
 
 
-def _uris(document: dict):
+def _uris(document: JsonObject) -> Iterator[tuple[str, Json]]:
     """(where, uri) of every buffer and image that has one (glTF 2.0 §3.6.1, §3.8.4)."""
     for section in ("buffers", "images"):
         entries = document.get(section, [])

@@ -10,7 +10,10 @@ import socket
 import sqlite3
 import time
 import uuid
+from collections.abc import Callable, Iterator, Sequence
 from pathlib import Path, PurePosixPath
+
+from .canonical import JsonObject
 
 BUSY_TIMEOUT_MS = 60_000
 
@@ -25,7 +28,7 @@ def _results_relative(path: str) -> str:
     return path
 
 
-def _relative_image_paths(db) -> None:
+def _relative_image_paths(db: sqlite3.Connection) -> None:
     """2 -> 3: image paths relative to the results folder, so the folder can move."""
     db.create_function("results_relative", 1, _results_relative, deterministic=True)
     db.execute("UPDATE results SET image_path = results_relative(image_path)")
@@ -33,7 +36,7 @@ def _relative_image_paths(db) -> None:
                "WHERE path IS NOT NULL")
 
 
-def _masked_and_display_errors(db) -> None:
+def _masked_and_display_errors(db: sqlite3.Connection) -> None:
     """4 -> 5: the renderer's emitter-masked and display-referred errors (docs/job.md#metrics),
     NULL in rows recorded before, and the reference's own variance over the unmarked pixels,
     which rmse_masked's noise correction needs. Adds only the columns a table lacks, so a
@@ -48,7 +51,8 @@ def _masked_and_display_errors(db) -> None:
 
 # MIGRATIONS[i] brings the schema from version i to i + 1: an SQL script, or a function of the
 # connection for what SQL cannot say. Append, never edit.
-MIGRATIONS = [
+# A migration is a script of statements, or a function for what SQL alone cannot say.
+MIGRATIONS: list[str | Callable[[sqlite3.Connection], None]] = [
     """
     CREATE TABLE studies (
       id INTEGER PRIMARY KEY,
@@ -283,7 +287,7 @@ def _claim_is_stale(claimed_by: str | None, lease_until: float | None, now: floa
     return False
 
 
-def _mark_done(db, job_id: int) -> None:
+def _mark_done(db: sqlite3.Connection, job_id: int) -> None:
     db.execute("UPDATE jobs SET status = 'done', exit_code = 0, error = NULL, stderr = NULL, "
                "claimed_by = NULL, lease_until = NULL, updated_at = ? WHERE id = ?",
                (time.time(), job_id))
@@ -302,7 +306,8 @@ SCHEMA_PRAGMAS = {"table_info", "table_xinfo", "table_list", "index_list", "inde
                   "index_xinfo", "foreign_key_list"}
 
 
-def _read_only_authorizer(action, argument, _argument2, _database, _trigger) -> int:
+def _read_only_authorizer(action: int, argument: str | None, _argument2: str | None,
+                          _database: str | None, _trigger: str | None) -> int:
     if action in READ_ONLY_ACTIONS or (action == sqlite3.SQLITE_PRAGMA
                                        and argument in SCHEMA_PRAGMAS):
         return sqlite3.SQLITE_OK
@@ -318,7 +323,7 @@ class QueryStopped(Exception):
 
 
 class Store:
-    def __init__(self, path, read_only: bool = False):
+    def __init__(self, path: str | os.PathLike[str], read_only: bool = False):
         self.path = Path(path)
         self.read_only = read_only
         # Image paths are stored relative to this folder (the results folder) and read back
@@ -365,11 +370,11 @@ class Store:
                 f"restore it from a backup, or move it aside and run again to start a new one "
                 f"(its jobs are then rendered again)")
 
-    def close(self):
+    def close(self) -> None:
         self._db.close()
 
     @contextlib.contextmanager
-    def transaction(self):
+    def transaction(self) -> Iterator[sqlite3.Connection]:
         """BEGIN IMMEDIATE takes the write lock up front, so two runners serialize instead of
         failing half-way with SQLITE_BUSY."""
         self._db.execute("BEGIN IMMEDIATE")
@@ -380,7 +385,7 @@ class Store:
             raise
         self._db.execute("COMMIT")
 
-    def _migrate(self):
+    def _migrate(self) -> None:
         with self.transaction() as db:
             db.execute("CREATE TABLE IF NOT EXISTS schema_version (version INTEGER NOT NULL)")
             row = db.execute("SELECT version FROM schema_version").fetchone()
@@ -402,7 +407,7 @@ class Store:
             else:
                 db.execute("UPDATE schema_version SET version = ?", (SCHEMA_VERSION,))
 
-    def cursor(self, sql: str, parameters=()) -> sqlite3.Cursor:
+    def cursor(self, sql: str, parameters: Sequence[object] = ()) -> sqlite3.Cursor:
         try:
             return self._db.execute(sql, parameters)
         except sqlite3.DatabaseError as error:
@@ -414,16 +419,16 @@ class Store:
                     f"statements (and schema PRAGMAs such as table_info) run") from error
             raise
 
-    def query(self, sql: str, parameters=()) -> list[sqlite3.Row]:
+    def query(self, sql: str, parameters: Sequence[object] = ()) -> list[sqlite3.Row]:
         return self.cursor(sql, parameters).fetchall()
 
     @contextlib.contextmanager
-    def limited(self, timeout_s: float):
+    def limited(self, timeout_s: float) -> Iterator[None]:
         """Statements run inside stop at Ctrl-C or after `timeout_s` seconds, raising
         QueryStopped: sqlite's progress handler asks every few thousand steps. Ctrl-C is caught
         as a flag, since KeyboardInterrupt cannot reach Python while sqlite runs."""
         deadline = time.monotonic() + timeout_s
-        interrupted = []
+        interrupted: list[bool] = []   # a list, so the signal handler can set it
         previous = signal.signal(signal.SIGINT, lambda *_: interrupted.append(True))
         self._db.set_progress_handler(
             lambda: 1 if interrupted or time.monotonic() > deadline else 0, 10_000)
@@ -448,32 +453,37 @@ class Store:
 
     # ---- writing the plan ------------------------------------------------------------------
 
-    def upsert_study(self, name: str, claim: str, config: dict, config_path: str) -> int:
+    def upsert_study(self, name: str, claim: str, config: JsonObject, config_path: str) -> int:
         with self.transaction() as db:
             db.execute("INSERT INTO studies (name, claim, config_json, config_path, updated_at) "
                        "VALUES (?, ?, ?, ?, ?) ON CONFLICT(name) DO UPDATE SET "
                        "claim = excluded.claim, config_json = excluded.config_json, "
                        "config_path = excluded.config_path, updated_at = excluded.updated_at",
                        (name, claim, json.dumps(config), config_path, time.time()))
-            return db.execute("SELECT id FROM studies WHERE name = ?", (name,)).fetchone()["id"]
+            return int(db.execute("SELECT id FROM studies WHERE name = ?",
+                                  (name,)).fetchone()["id"])
 
-    def add_job(self, db, identity: str, kind: str, job: dict, renderer_version: str,
-                scene_digest: str, spp: int, pixels: int) -> int:
+    def add_job(self, db: sqlite3.Connection, identity: str, kind: str, job: JsonObject,
+                renderer_version: str, scene_digest: str, spp: int, pixels: int) -> int:
         db.execute("INSERT OR IGNORE INTO jobs (identity, kind, job_json, renderer_version, "
                    "scene_digest, spp, pixels, updated_at) VALUES (?, ?, ?, ?, ?, ?, ?, ?)",
                    (identity, kind, json.dumps(job, sort_keys=True), renderer_version,
                     scene_digest, spp, pixels, time.time()))
-        return db.execute("SELECT id FROM jobs WHERE identity = ?", (identity,)).fetchone()["id"]
+        return int(db.execute("SELECT id FROM jobs WHERE identity = ?",
+                              (identity,)).fetchone()["id"])
 
-    def add_reference(self, db, identity: str, recipe: dict, image_key: dict) -> int:
+    def add_reference(self, db: sqlite3.Connection, identity: str, recipe: JsonObject,
+                      image_key: JsonObject) -> int:
         db.execute("INSERT OR IGNORE INTO reference_images (identity, recipe_json, image_key_json,"
                    " spp, chunks) VALUES (?, ?, ?, ?, ?)",
                    (identity, json.dumps(recipe), json.dumps(image_key, sort_keys=True),
                     recipe["spp"], recipe["chunks"]))
-        return db.execute("SELECT id FROM reference_images WHERE identity = ?",
-                          (identity,)).fetchone()["id"]
+        return int(db.execute("SELECT id FROM reference_images WHERE identity = ?",
+                              (identity,)).fetchone()["id"])
 
-    def replace_study_links(self, db, study_id: int, links: list[tuple]) -> None:
+    def replace_study_links(self, db: sqlite3.Connection, study_id: int,
+                            links: list[tuple[int, int | None, str | None, str, int, int]]
+                            ) -> None:
         """The study's jobs are exactly the current config's: (job_id, reference_id, variant,
         algorithm, spp, seed) rows. Jobs and results of dropped links stay for other studies."""
         db.execute("DELETE FROM study_jobs WHERE study_id = ?", (study_id,))
@@ -481,8 +491,8 @@ class Store:
                        "algorithm, spp, seed) VALUES (?, ?, ?, ?, ?, ?, ?)",
                        [(study_id, *link) for link in links])
 
-    def add_reference_chunk(self, db, reference_id: int, chunk_index: int, job_id: int,
-                            spp: int) -> None:
+    def add_reference_chunk(self, db: sqlite3.Connection, reference_id: int, chunk_index: int,
+                            job_id: int, spp: int) -> None:
         db.execute("INSERT OR IGNORE INTO reference_chunks (reference_id, chunk_index, job_id, "
                    "spp) VALUES (?, ?, ?, ?)", (reference_id, chunk_index, job_id, spp))
 
@@ -495,7 +505,7 @@ class Store:
         with self.transaction() as db:
             row = db.execute("SELECT status, claimed_by, lease_until FROM jobs WHERE id = ?",
                              (job_id,)).fetchone()
-            status = row["status"]
+            status: str = row["status"]
             if status == "done" or (status == "failed" and not allow_failed):
                 return status
             if status == "running" and not _claim_is_stale(row["claimed_by"],
@@ -506,7 +516,7 @@ class Store:
                        (runner, now + lease_s, now, job_id))
             return "claimed"
 
-    def record_success(self, job_id: int, result: dict, wall_s: float, image_path: str,
+    def record_success(self, job_id: int, result: JsonObject, wall_s: float, image_path: str,
                        image_checksum: str, corrected_mse: float | None) -> None:
         metrics = result.get("metrics") or {}
         timings = result.get("timings") or {}
@@ -528,7 +538,7 @@ class Store:
                  metrics.get("rmse_display")))
             _mark_done(db, job_id)
 
-    def record_integration(self, job_id: int, result: dict, wall_s: float) -> None:
+    def record_integration(self, job_id: int, result: JsonObject, wall_s: float) -> None:
         """An integration job's line: the MSE over its trials against the exact value."""
         with self.transaction() as db:
             db.execute(
@@ -572,7 +582,7 @@ class Store:
 
     def statuses_by_identity(self, identities: list[str]) -> dict[str, str]:
         """identity -> status of the jobs among `identities` the store has."""
-        found = {}
+        found: dict[str, str] = {}
         for start in range(0, len(identities), 500):   # SQLite's bound-parameter limit
             batch = identities[start:start + 500]
             found.update((row["identity"], row["status"]) for row in self.query(
@@ -581,7 +591,7 @@ class Store:
         return found
 
     def job_status(self, job_id: int) -> str:
-        return self.query("SELECT status FROM jobs WHERE id = ?", (job_id,))[0]["status"]
+        return str(self.query("SELECT status FROM jobs WHERE id = ?", (job_id,))[0]["status"])
 
     def reference(self, reference_id: int) -> sqlite3.Row:
         return self.query("SELECT id, identity, recipe_json, image_key_json, spp, chunks, "
@@ -610,10 +620,11 @@ class Store:
                 return [(row["samples"], row["wall_s"]) for row in rows]
         return []
 
-    def study_config(self, name: str) -> dict:
+    def study_config(self, name: str) -> JsonObject:
         """The study's config as last planned (its claim included)."""
         rows = self.query("SELECT config_json FROM studies WHERE name = ?", (name,))
-        return json.loads(rows[0]["config_json"])
+        config: JsonObject = json.loads(rows[0]["config_json"])
+        return config
 
     def study_names(self) -> list[str]:
         return [row["name"] for row in self.query("SELECT name FROM studies ORDER BY name")]

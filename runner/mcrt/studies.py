@@ -4,6 +4,7 @@ done of total, failed, its verdict on what is done so far) for `mcrt studies`.""
 from dataclasses import dataclass
 from pathlib import Path
 
+from .canonical import JsonObject
 from .config import INTEGRATE_KIND, IntegrationStudy, parse_integration_study
 from .integrate_study import integration_measurements
 from .measurements import Measurements, study_measurements
@@ -11,14 +12,14 @@ from .report import build_report, judged
 from .store import Store
 
 
-def measurements_of(store: Store, name: str, config: dict) -> Measurements:
+def measurements_of(store: Store, name: str, config: JsonObject) -> Measurements:
     """A render study's or an integration study's measurements, from the store."""
     if config.get("kind") == INTEGRATE_KIND:
         return integration_measurements(store, integration_study(name, config))
     return study_measurements(store, name)
 
 
-def integration_study(name: str, config: dict) -> IntegrationStudy:
+def integration_study(name: str, config: JsonObject) -> IntegrationStudy:
     return parse_integration_study(config, Path(name))
 
 
@@ -32,7 +33,7 @@ class StudyState:
     verdict: str         # on the jobs done so far; "—" without expectations or results
 
 
-def _verdict(store: Store, name: str, config: dict) -> str:
+def _verdict(store: Store, name: str, config: JsonObject) -> str:
     measurements = measurements_of(store, name, config)
     if not config.get("expectations") or not measurements.cells:
         return "—"

@@ -11,7 +11,7 @@ import subprocess
 from pathlib import Path
 
 from . import integrate_study, plot
-from .canonical import file_checksum
+from .canonical import JsonObject, file_checksum
 from .config import INTEGRATE_KIND
 from .report import (
     Report,
@@ -60,7 +60,7 @@ def _verdict_section(report: Report, reading: str) -> list[str]:
     return lines + ([f"Reading: {reading}", ""] if reading else [])
 
 
-def _measured(store: Store, study_name: str, config: dict,
+def _measured(store: Store, study_name: str, config: JsonObject,
               folder: Path) -> tuple[Report, list[Path]]:
     """The study's report and its plots (one convergence plot per integrand for integrals)."""
     if config.get("kind") != INTEGRATE_KIND:

@@ -16,7 +16,7 @@ import numpy as np
 from tqdm import tqdm
 
 from . import exr
-from .canonical import Canonicalizer, file_checksum
+from .canonical import Canonicalizer, JsonObject, file_checksum
 from .config import IntegrationStudy, ReferenceRecipe, Study
 from .executors import Executor
 from .integrate_study import IntegrationTask, expand_points, run_integration_task
@@ -54,7 +54,7 @@ class PlannedStudy:
         """The first scene's digest, whose stored timings estimate the plan's time."""
         return self.study.scene.digest if isinstance(self.study, Study) else ""
 
-    def scene_digest_of(self, job: dict) -> str:
+    def scene_digest_of(self, job: JsonObject) -> str:
         """The digest of the job's scene; "" for an integration job, which has none."""
         return self.study.scene_of(job).digest if isinstance(self.study, Study) else ""
 
@@ -98,7 +98,7 @@ def _plan_integration(study: IntegrationStudy, renderer_version: str) -> Planned
     return PlannedStudy(study, renderer_version, jobs, {}, len(expanded) - len(jobs))
 
 
-def _pixels_of(job: dict) -> int:
+def _pixels_of(job: JsonObject) -> int:
     """Pixels of a render; an integration job's trials play that part (count x trials points)."""
     if "integrand" in job:
         return job["trials"]
@@ -325,7 +325,7 @@ class StudyRunner:
 
         return _Work(job_id, run_render_task, task, self._allow_failed(job_id), publish)
 
-    def _integration_work(self, job_id: int, job: dict, renderer_version: str) -> _Work:
+    def _integration_work(self, job_id: int, job: JsonObject, renderer_version: str) -> _Work:
         task = IntegrationTask(job_id, job, self.options.renderer, self.options.timeout_s,
                                renderer_version)
 

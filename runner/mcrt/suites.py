@@ -7,35 +7,40 @@ outweighs another's."""
 
 import math
 import statistics
+from collections.abc import Sequence
 from dataclasses import dataclass
 
 from scipy import stats
 
-from .canonical import get_path
+from .canonical import Json, JsonObject, get_path
 from .measurements import Measurements, scene_label
 from .quoting import quote
 
 
-def _contains(value, wanted) -> bool:
+def _contains(value: Json, wanted: Json) -> bool:
     """Whether `value` has what `wanted` names: for objects, each of its keys (jobs are
     canonical, so a sampler object holds its defaults too); else equality."""
     if isinstance(wanted, dict):
         return isinstance(value, dict) and all(
             _contains(value.get(key), part) for key, part in wanted.items())
-    return value == wanted
+    return bool(value == wanted)
 
 
-def is_baseline(baseline: dict, job: dict, variant: str | None) -> bool:
+# A planned job as the baseline checks see it: (job, variant, algorithm label).
+LabelledJob = tuple[JsonObject, str | None, str]
+
+
+def is_baseline(baseline: JsonObject, job: JsonObject, variant: str | None) -> bool:
     return all(_contains(variant if key == "variant" else get_path(job, key), value)
                for key, value in baseline.items())
 
 
-def baseline_algorithms(baseline: dict, jobs) -> list[str]:
+def baseline_algorithms(baseline: JsonObject, jobs: Sequence[LabelledJob]) -> list[str]:
     """The algorithm labels of the (job, variant, label) triples the baseline selects."""
     return sorted({label for job, variant, label in jobs if is_baseline(baseline, job, variant)})
 
 
-def baseline_job_errors(baseline, jobs) -> list[str]:
+def baseline_job_errors(baseline: Json, jobs: Sequence[LabelledJob]) -> list[str]:
     """The baseline must select exactly one of the study's algorithms."""
     if baseline is None:
         return []
@@ -49,7 +54,7 @@ def baseline_job_errors(baseline, jobs) -> list[str]:
             f"so it picks one"]
 
 
-def suite_plan_errors(config: dict, jobs) -> list[str]:
+def suite_plan_errors(config: JsonObject, jobs: Sequence[LabelledJob]) -> list[str]:
     """Checks against the planned (job, variant, label) triples: the baseline picks one
     algorithm, and an expectation's `scene` names a scene of the study."""
     errors = baseline_job_errors(config.get("baseline"), jobs)

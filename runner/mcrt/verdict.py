@@ -16,6 +16,7 @@ from dataclasses import dataclass
 import numpy as np
 from scipy import optimize, stats
 
+from .canonical import JsonObject
 from .config import EXPECTATION_METRICS
 from .measurements import Cell, Line, Measurements, common_times, time_line
 
@@ -50,14 +51,14 @@ def _cells_by_spp(measurements: Measurements, algorithm: str, spp_filter) -> dic
             if spp_filter is None or c.spp in spp_filter}
 
 
-def _fit_metric(measurements: Measurements, e: dict) -> str:
+def _fit_metric(measurements: Measurements, e: JsonObject) -> str:
     """What a slope or equal-time expectation is fitted on: its own `metric`, else the study's
     (in its noise-corrected form when measured)."""
     return e.get("metric") or measurements.fit_metric
 
 
 # Each check returns (grade, detail, short).
-def _slope(measurements: Measurements, e: dict) -> tuple[str, str, str]:
+def _slope(measurements: Measurements, e: JsonObject) -> tuple[str, str, str]:
     metric = _fit_metric(measurements, e)
     fitted = measurements.slopes.get((e["algorithm"], metric))
     if fitted is None:
@@ -80,7 +81,7 @@ def _span(values: list[float]) -> str:
     return f"{min(values):.2g}..{max(values):.2g}" if values else "—"
 
 
-def _compare(measurements: Measurements, e: dict) -> tuple[str, str, str]:
+def _compare(measurements: Measurements, e: JsonObject) -> tuple[str, str, str]:
     mine = _cells_by_spp(measurements, e["algorithm"], e.get("spp"))
     theirs = _cells_by_spp(measurements, e["than"], e.get("spp"))
     metric = e.get("metric") or measurements.metric
@@ -109,7 +110,7 @@ def _time_line(measurements: Measurements, algorithm: str, metric: str, spp_filt
     return time_line(list(_cells_by_spp(measurements, algorithm, spp_filter).values()), metric)
 
 
-def _equal_time(measurements: Measurements, e: dict) -> tuple[str, str, str]:
+def _equal_time(measurements: Measurements, e: JsonObject) -> tuple[str, str, str]:
     metric = _fit_metric(measurements, e)
     lines = [_time_line(measurements, e[key], metric, e.get("spp")) for key in ("algorithm",
                                                                                "than")]
@@ -126,7 +127,7 @@ def _equal_time(measurements: Measurements, e: dict) -> tuple[str, str, str]:
         f"equal-time {metric} ratio {_span(ratios)} ({passed}/{len(times)} {e['is']})")
 
 
-def _best(measurements: Measurements, e: dict) -> tuple[str, str, str]:
+def _best(measurements: Measurements, e: JsonObject) -> tuple[str, str, str]:
     among = e.get("among") or measurements.algorithms
     named = e.get("metric") or measurements.metric
     if named == "equal_time_rmse":
@@ -198,7 +199,7 @@ def check_bias(cell: Cell, within_se: float, power: float) -> BiasCheck:
     return BiasCheck(cell, score, band, detectable)
 
 
-def _unbiased(measurements: Measurements, e: dict) -> tuple[str, str, str]:
+def _unbiased(measurements: Measurements, e: JsonObject) -> tuple[str, str, str]:
     """|mean error| against a Student's t band at the false-alarm rate of `within_se` normal
     sigma; a point that passes is settled only if the check could have seen the largest bias
     the claim tolerates (`max_bias_percent` of the image mean) with the configured power."""
@@ -240,7 +241,7 @@ CHECKS = {"slope": _slope, "compare": _compare, "equal_time": _equal_time, "best
           "unbiased": _unbiased}
 
 
-def evaluate(measurements: Measurements, expectations: list[dict]) -> list[Outcome]:
+def evaluate(measurements: Measurements, expectations: list[JsonObject]) -> list[Outcome]:
     outcomes = []
     for index, expectation in enumerate(expectations):
         grade, detail, short = CHECKS[expectation["type"]](measurements, expectation)

@@ -13,11 +13,13 @@ import subprocess
 import sys
 import tempfile
 import time
+from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
 
 import psutil
 
+from .canonical import JsonObject
 from .quoting import short
 from .scene_bundle import SceneBundle
 
@@ -40,7 +42,7 @@ def version_mismatch_message(found: str | None, planned: str) -> str:
 @dataclass
 class RenderTask:
     job_id: int
-    job: dict                     # without scene path, output, threads, reference
+    job: JsonObject               # without scene path, output, threads, reference
     scene: SceneBundle
     reference_exr: bytes | None
     renderer: str
@@ -55,7 +57,7 @@ class RenderTask:
 class RenderOutcome:
     job_id: int
     exit_code: int | None         # None: killed at the timeout
-    result: dict | None           # the parsed result line, if the renderer printed one
+    result: JsonObject | None     # the parsed result line, if the renderer printed one
     stderr: str
     exr: bytes | None
     wall_s: float
@@ -65,21 +67,23 @@ class RenderOutcome:
 
     @property
     def version_mismatch(self) -> bool:
-        return self.expected_version is not None and bool(self.result) and \
-            self.result.get("renderer_version") != self.expected_version
+        result = self.result or {}
+        return self.expected_version is not None and bool(result) and \
+            result.get("renderer_version") != self.expected_version
 
     @property
     def succeeded(self) -> bool:
         # `integrate` prints its numbers without a status; every failure line has one.
-        return self.exit_code == 0 and bool(self.result) and \
-            self.result.get("status", "ok") == "ok" and \
+        result = self.result or {}
+        return self.exit_code == 0 and bool(result) and \
+            result.get("status", "ok") == "ok" and \
             (self.exr is not None or not self.needs_image) and not self.version_mismatch
 
     def failure_message(self) -> str:
         if self.exit_code is None:
             return f"timed out after {self.timeout_s:.1f} s"
-        if self.version_mismatch:
-            return (version_mismatch_message(self.result.get("renderer_version"),
+        if self.version_mismatch and self.expected_version is not None:
+            return (version_mismatch_message((self.result or {}).get("renderer_version"),
                                              self.expected_version)
                     + ("; the image was not kept" if self.needs_image else "; nothing was kept"))
         if self.result and self.result.get("message"):
@@ -93,7 +97,7 @@ class RenderOutcome:
         return f"exit code {self.exit_code}"
 
 
-def last_json_line(stdout: str) -> dict | None:
+def last_json_line(stdout: str) -> JsonObject | None:
     """docs/job.md: the result line is the last line of stdout."""
     for line in reversed(stdout.strip().splitlines()):
         try:
@@ -104,14 +108,15 @@ def last_json_line(stdout: str) -> dict | None:
     return None
 
 
-def _die_with_parent(parent_pid: int):
+def _die_with_parent(parent_pid: int) -> Callable[[], None] | None:
     """preexec_fn: the kernel SIGKILLs the renderer when the thread that started it ends, so a
     SIGKILLed runner leaves no renderer burning a core (Linux; elsewhere a no-op)."""
-    if _LIBC is None:
+    libc = _LIBC
+    if libc is None:
         return None
 
     def arrange() -> None:
-        _LIBC.prctl(PR_SET_DEATHSIG, signal.SIGKILL, 0, 0, 0)
+        libc.prctl(PR_SET_DEATHSIG, signal.SIGKILL, 0, 0, 0)
         if os.getppid() != parent_pid:   # the runner died before prctl took effect
             os._exit(1)
     return arrange
@@ -138,8 +143,8 @@ def remove_stale_job_folders() -> None:
 
 def run_render_task(task: RenderTask) -> RenderOutcome:
     remove_stale_job_folders()
-    with tempfile.TemporaryDirectory(prefix=f"{JOB_FOLDER_PREFIX}{os.getpid()}-") as folder:
-        folder = Path(folder)
+    with tempfile.TemporaryDirectory(prefix=f"{JOB_FOLDER_PREFIX}{os.getpid()}-") as name:
+        folder = Path(name)
         scene_path = task.scene.write_into(folder / "scene")
         job = dict(task.job, scene=str(scene_path), threads=1, output={"exr": "out.exr"})
         if task.reference_exr is not None:
@@ -155,8 +160,8 @@ def run_render_task(task: RenderTask) -> RenderOutcome:
                              task.timeout_s)
 
 
-def run_command(command: list[str], cwd, timeout_s: float | None) -> tuple[int | None, str, str,
-                                                                           float]:
+def run_command(command: list[str], cwd: str | os.PathLike[str] | None, timeout_s: float | None
+                ) -> tuple[int | None, str, str, float]:
     """(exit code, stdout, stderr, wall seconds) of one renderer run; exit code None when it
     was killed at the timeout."""
     process = subprocess.Popen(command, cwd=cwd, stdout=subprocess.PIPE, stderr=subprocess.PIPE,
@@ -174,7 +179,7 @@ def run_command(command: list[str], cwd, timeout_s: float | None) -> tuple[int |
     return exit_code, stdout, stderr, time.monotonic() - started
 
 
-def _kill_tree(process: subprocess.Popen) -> None:
+def _kill_tree(process: subprocess.Popen[str]) -> None:
     """SIGKILL the renderer and everything it started. A wrapper script's children (or a
     renderer that forks) would otherwise outlive the timeout, keep burning a core and hold the
     output pipes open. The tree is listed before the kill, while the children still have
