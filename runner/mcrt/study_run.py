@@ -9,8 +9,10 @@ import sqlite3
 import sys
 import time
 from collections import deque
+from collections.abc import Callable, Iterator
 from dataclasses import dataclass, field, replace
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 from tqdm import tqdm
@@ -72,7 +74,9 @@ def plan_study(study: Study | IntegrationStudy, renderer_version: str,
                canonicalize: Canonicalizer) -> PlannedStudy:
     if isinstance(study, IntegrationStudy):
         return _plan_integration(study, renderer_version)
-    jobs, references, seen = [], {}, set()
+    jobs: list[tuple[PlannedJob, str, ReferencePlan | None]] = []
+    references: dict[str, ReferencePlan] = {}
+    seen: set[str] = set()
     expanded = expand_jobs(study, canonicalize)
     recipe = _canonical_recipe(study, canonicalize)
     for planned in expanded:
@@ -88,7 +92,8 @@ def plan_study(study: Study | IntegrationStudy, renderer_version: str,
 
 
 def _plan_integration(study: IntegrationStudy, renderer_version: str) -> PlannedStudy:
-    jobs, seen = [], set()
+    jobs: list[tuple[PlannedJob, str, ReferencePlan | None]] = []
+    seen: set[str] = set()
     expanded = expand_points(study)
     for planned in expanded:
         identity = job_identity(planned.job, "", renderer_version, None)
@@ -101,21 +106,24 @@ def _plan_integration(study: IntegrationStudy, renderer_version: str) -> Planned
 def _pixels_of(job: JsonObject) -> int:
     """Pixels of a render; an integration job's trials play that part (count x trials points)."""
     if "integrand" in job:
-        return job["trials"]
+        return int(job["trials"])
+    width: int
+    height: int
     width, height = job.get("resolution", [256, 256])   # docs/job.md default
     return width * height
 
 
 @contextlib.contextmanager
-def stop_if_unwritable(store: Store, study_name: str):
+def stop_if_unwritable(store: Store, study_name: str) -> Iterator[None]:
     """Turns a failed image or database write into ResultsUnwritable: one line naming the file,
     the reason, what is kept and what to do."""
     try:
         yield
     except (OSError, sqlite3.OperationalError) as error:
-        file_error = isinstance(error, OSError) and error.filename
-        where = error.filename if file_error else store.path
-        reason = error.strerror if file_error else str(error)
+        if isinstance(error, OSError) and error.filename:
+            where, reason = error.filename, error.strerror
+        else:
+            where, reason = store.path, str(error)
         counts = store.study_status_counts(study_name)
         raise ResultsUnwritable(
             f"cannot write {where}: {reason}; stopped with {counts.get('done', 0)} of "
@@ -150,13 +158,15 @@ def _write_plan(store: Store, plan: PlannedStudy) -> int:
                                          chunk["spp"],
                                          _pixels_of(chunk))
                 store.add_reference_chunk(db, reference_id, chunk_index, chunk_id, chunk["spp"])
-        links = []
-        for planned, identity, reference in plan.jobs:
+        links: list[tuple[int, int | None, str | None, str, int, int]] = []
+        for planned, identity, job_reference in plan.jobs:
             job_id = store.add_job(db, identity, planned.kind, planned.job, plan.renderer_version,
                                    plan.scene_digest_of(planned.job), planned.spp,
                                    _pixels_of(planned.job))
             plan.job_ids[identity] = job_id
-            links.append((job_id, reference and plan.reference_ids[reference.identity],
+            linked_reference = (None if job_reference is None
+                                else plan.reference_ids[job_reference.identity])
+            links.append((job_id, linked_reference,
                           planned.variant, planned.algorithm, planned.spp, planned.seed))
         store.replace_study_links(db, study_id, links)
     return study_id
@@ -205,10 +215,11 @@ class RunOptions:
 @dataclass
 class _Work:
     job_id: int
-    function: object   # run_render_task or run_integration_task, module level for Dask
+    # run_render_task or run_integration_task, module level for Dask
+    function: Callable[[RenderTask], RenderOutcome] | Callable[[IntegrationTask], RenderOutcome]
     task: RenderTask | IntegrationTask
     allow_failed: bool
-    publish: object   # (RenderOutcome) -> None, records the success
+    publish: Callable[[RenderOutcome], None]   # records the success
 
 
 class StudyRunner:
@@ -304,17 +315,22 @@ class StudyRunner:
                                     merged.noise_variance_masked)
         return True
 
-    def _chunk_work(self, plan, reference: ReferencePlan, row) -> _Work:
+    def _chunk_work(self, plan: PlannedStudy, reference: ReferencePlan, row: sqlite3.Row
+                    ) -> _Work:
         job = reference.chunk_job(row["chunk_index"])
         path = self.folder.chunk_path(reference.identity, row["chunk_index"])
         return self._work(plan, row["job_id"], job, None, path, None)
 
-    def _work(self, plan, job_id, job, reference_bytes, image_path: Path, reference_noise):
+    def _work(self, plan: PlannedStudy, job_id: int, job: JsonObject, reference_bytes: bytes | None,
+              image_path: Path, reference_noise: float | None) -> _Work:
         runner_job = {key: value for key, value in job.items() if key != "scene"}
+        assert isinstance(plan.study, Study)   # renders and reference chunks: a render study's
         task = RenderTask(job_id, runner_job, plan.study.scene_of(job), reference_bytes,
                           self.options.renderer, self.options.timeout_s, plan.renderer_version)
 
         def publish(outcome: RenderOutcome) -> None:
+            # Called on a succeeded outcome only: it has its result line and its image.
+            assert outcome.result is not None and outcome.exr is not None
             # The image first, atomically; then the row. A SIGKILL in between costs one rerender.
             publish_bytes(outcome.exr, image_path)
             rmse = (outcome.result.get("metrics") or {}).get("rmse")
@@ -330,6 +346,7 @@ class StudyRunner:
                                renderer_version)
 
         def publish(outcome: RenderOutcome) -> None:
+            assert outcome.result is not None   # called on a succeeded outcome only
             self.store.record_integration(job_id, outcome.result, outcome.wall_s)
 
         return _Work(job_id, run_integration_task, task, self._allow_failed(job_id), publish)
@@ -343,7 +360,7 @@ class StudyRunner:
         """Claims and submits up to `workers` jobs at a time, records each as it completes.
         A job another live runner holds is revisited until that runner finishes it."""
         waiting = deque(work)
-        in_flight = {}
+        in_flight: dict[Any, _Work] = {}   # the executor's future -> its work
         bar = tqdm(total=len(work), desc=description, unit="job", disable=not self.options.progress
                    or not work, file=sys.stderr, dynamic_ncols=True)
         with bar:
@@ -368,7 +385,7 @@ class StudyRunner:
                     time.sleep(0.5)
                 waiting.extend(held_elsewhere)
 
-    def _record(self, item: _Work, future) -> None:
+    def _record(self, item: _Work, future: Any) -> None:
         try:
             outcome = future.result()
         except Exception as error:  # the executor itself failed (a lost Dask worker, ...)
@@ -384,7 +401,9 @@ class StudyRunner:
 
 
 def _file_intact(path: str | None, checksum: str | None) -> bool:
-    return bool(path and checksum) and Path(path).is_file() and file_checksum(path) == checksum
+    if not (path and checksum):
+        return False
+    return Path(path).is_file() and file_checksum(path) == checksum
 
 
 def format_seconds(seconds: float) -> str:
