@@ -11,9 +11,11 @@ import contextlib
 import os
 import sys
 import time
+from collections.abc import Iterator
 from dataclasses import dataclass
 
 from .canonical import JsonObject
+from .config import CostRecipe, Study
 from .jobs import job_identity
 from .measurements import scene_label
 from .scene_bundle import SceneBundle
@@ -31,10 +33,17 @@ class CostJob:
     bundle: SceneBundle
 
 
+def _timed(plan: PlannedStudy) -> tuple[Study, CostRecipe]:
+    """The plan's study and its cost recipe: only a render study with `cost` is timed."""
+    study = plan.study
+    assert isinstance(study, Study) and study.cost is not None
+    return study, study.cost
+
+
 def cost_jobs(plan: PlannedStudy) -> list[CostJob]:
     """One per scene and algorithm: its first planned job at cost.spp and the first seed."""
-    study, recipe = plan.study, plan.study.cost
-    chosen = {}
+    study, recipe = _timed(plan)
+    chosen: dict[tuple[str, str], CostJob] = {}   # (scene, algorithm) -> its cost job
     for planned, _, _ in plan.jobs:
         key = (scene_label(planned.job), planned.algorithm)
         if key in chosen:
@@ -48,7 +57,7 @@ def cost_jobs(plan: PlannedStudy) -> list[CostJob]:
 
 
 @contextlib.contextmanager
-def pinned(cpu: int):
+def pinned(cpu: int) -> Iterator[None]:
     """Runs the block, and every process it starts, on one CPU. sched_setaffinity(0) sets the
     calling thread's mask, which a child started from it inherits."""
     before = os.sched_getaffinity(0)
@@ -63,9 +72,10 @@ def measure_costs(store: Store, plan: PlannedStudy, renderer: str, timeout_s: fl
                   ) -> list[str]:
     """Times the cost jobs unless the store holds exactly this set already; returns failures.
     A partial or stale set is measured again whole: interleaving needs every algorithm."""
-    recipe = plan.study.cost
+    study, recipe = _timed(plan)
     jobs = cost_jobs(plan)
-    study_id = store.study_id(plan.study.name)
+    study_id = store.study_id(study.name)
+    assert study_id is not None   # the plan is recorded before its costs are measured
     if store.costs_complete(study_id, [job.identity for job in jobs], recipe.repeats):
         return []
     store.forget_costs(study_id)
@@ -83,6 +93,7 @@ def measure_costs(store: Store, plan: PlannedStudy, renderer: str, timeout_s: fl
                     return [f"cost job {job.scene} {job.algorithm}: "
                             f"{outcome.failure_message()}; no cost stored, equal-time tables "
                             f"use the study's render times"]
+                assert outcome.result is not None   # a succeeded outcome has its result line
                 store.record_cost(study_id, job.scene, job.algorithm, job.identity, recipe.spp,
                                   repeat, cpu, outcome.result["timings"]["render_s"],
                                   outcome.wall_s, started)

@@ -195,8 +195,8 @@ def bias_table(report: Report) -> Table | None:
     rows = []
     for cell in cells:
         check = check_bias(cell, sigmas, power)
-        rows.append([cell.algorithm, cell.spp, cell.seeds, cell.bias.mean_error,
-                     cell.bias.standard_error, cell.bias.percent_of_image, check.score,
+        rows.append([cell.algorithm, cell.spp, cell.seeds, check.bias.mean_error,
+                     check.bias.standard_error, check.bias.percent_of_image, check.score,
                      check.band, check.detectable])
     return Table("bias", "Bias of the image level",
                  "Mean error (render − reference, over all pixels and channels), mean over "

@@ -11,6 +11,7 @@ The study holds when every expectation holds, does not hold when none holds even
 
 import fnmatch
 import math
+from collections.abc import Collection
 from dataclasses import dataclass
 
 import numpy as np
@@ -18,7 +19,7 @@ from scipy import optimize, stats
 
 from .canonical import JsonObject
 from .config import EXPECTATION_METRICS
-from .measurements import Cell, Line, Measurements, common_times, time_line
+from .measurements import Bias, Cell, Line, Measurements, common_times, time_line
 
 HOLDS, PART, NOT = "holds", "holds only in part", "does not hold here"
 NOT_SETTLED = "not settled"   # passed, but too weak to have seen what the config forbids
@@ -46,7 +47,8 @@ def _grade_fraction(passed: int, total: int) -> str:
     return HOLDS if total and passed == total else NOT if passed == 0 else PART
 
 
-def _cells_by_spp(measurements: Measurements, algorithm: str, spp_filter) -> dict[int, Cell]:
+def _cells_by_spp(measurements: Measurements, algorithm: str, spp_filter: Collection[int] | None
+                  ) -> dict[int, Cell]:
     return {c.spp: c for c in measurements.series(algorithm)
             if spp_filter is None or c.spp in spp_filter}
 
@@ -102,8 +104,8 @@ def _has(cell: Cell, metric: str) -> bool:
     return metric in cell.metrics or metric in ("render_s", "efficiency")
 
 
-def _time_line(measurements: Measurements, algorithm: str, metric: str, spp_filter
-               ) -> Line | None:
+def _time_line(measurements: Measurements, algorithm: str, metric: str,
+               spp_filter: Collection[int] | None) -> Line | None:
     """The study's fitted metric-vs-time line, or one refitted over the listed spp only."""
     if spp_filter is None:
         return measurements.time_lines.get((algorithm, metric))
@@ -114,10 +116,11 @@ def _equal_time(measurements: Measurements, e: JsonObject) -> tuple[str, str, st
     metric = _fit_metric(measurements, e)
     lines = [_time_line(measurements, e[key], metric, e.get("spp")) for key in ("algorithm",
                                                                                "than")]
-    if None in lines:
+    fitted = [line for line in lines if line is not None]
+    if len(fitted) < len(lines):
         return NOT, "an algorithm has fewer than two measured times", "—"
-    times, extrapolated = common_times(lines)
-    ratios = [lines[0].at(t) / lines[1].at(t) for t in times]
+    times, extrapolated = common_times(fitted)
+    ratios = [fitted[0].at(t) / fitted[1].at(t) for t in times]
     passed = sum(_passes(r, 1.0, e["is"]) for r in ratios)
     return _grade_fraction(passed, len(times)), (
         f"fitted {metric} of {e['algorithm']} / {e['than']} at {len(times)} common times "
@@ -125,6 +128,11 @@ def _equal_time(measurements: Measurements, e: JsonObject) -> tuple[str, str, st
         + f"; {e['is']} at {passed} of {len(times)}"
         + (" (time ranges do not overlap: extrapolated)" if extrapolated else "")), (
         f"equal-time {metric} ratio {_span(ratios)} ({passed}/{len(times)} {e['is']})")
+
+
+def _lowest_at(lines: dict[str, Line], time_s: float) -> str:
+    """The algorithm whose fitted line is lowest at `time_s`."""
+    return min(lines, key=lambda algorithm: lines[algorithm].at(time_s))
 
 
 def _best(measurements: Measurements, e: JsonObject) -> tuple[str, str, str]:
@@ -135,7 +143,7 @@ def _best(measurements: Measurements, e: JsonObject) -> tuple[str, str, str]:
         lines = {a: measurements.time_lines[(a, metric)] for a in among
                  if (a, metric) in measurements.time_lines}
         times, extrapolated = common_times(list(lines.values()))
-        winners = [min(lines, key=lambda a, t=t: lines[a].at(t)) for t in times]
+        winners = [_lowest_at(lines, t) for t in times]
         where = [f"{t:.3g} s" for t in times]
         note = " (time ranges do not overlap: extrapolated)" if extrapolated else ""
     else:
@@ -180,6 +188,7 @@ def detectable_shift(band: float, dof: int, power: float) -> float:
 @dataclass
 class BiasCheck:
     cell: Cell
+    bias: Bias            # the cell's
     score: float          # |mean error| / s.e.
     band: float           # the t band at within_se's false-alarm rate
     detectable: float     # smallest bias detected at the configured power, % of the image mean
@@ -191,12 +200,14 @@ class BiasCheck:
 
 def check_bias(cell: Cell, within_se: float, power: float) -> BiasCheck:
     bias = cell.bias
+    if bias is None:
+        raise ValueError(f"{cell.algorithm} at {cell.spp} spp has no mean errors to check")
     band = t_band(within_se, cell.seeds - 1)
     score = abs(bias.mean_error) / bias.standard_error if bias.standard_error > 0 else math.inf
     shift = detectable_shift(band, cell.seeds - 1, power) * bias.standard_error
     # A black or unreadable reference has no mean to scale by: nothing can be settled.
     detectable = 100.0 * shift / bias.image_mean if bias.image_mean > 0 else math.inf
-    return BiasCheck(cell, score, band, detectable)
+    return BiasCheck(cell, bias, score, band, detectable)
 
 
 def _unbiased(measurements: Measurements, e: JsonObject) -> tuple[str, str, str]:
@@ -219,7 +230,7 @@ def _unbiased(measurements: Measurements, e: JsonObject) -> tuple[str, str, str]
     bands = " or ".join(f"{b:g}" for b in sorted({round(c.band, 1) for c in checks}))
     worst_text = (f"; largest |mean error| / s.e. = {worst.score:.2f} against {worst.band:.1f} "
                   f"({worst.cell.algorithm}, {worst.cell.spp} spp: "
-                  f"{worst.cell.bias.mean_error:.3g} ± {worst.cell.bias.standard_error:.3g})"
+                  f"{worst.bias.mean_error:.3g} ± {worst.bias.standard_error:.3g})"
                   if worst else "")
     power_text = (f"; smallest bias detectable with {power:.0%} power: "
                   f"{_span([c.detectable for c in checks])} % of the image mean (worst "
