@@ -19,10 +19,12 @@ from pathlib import Path
 import numpy as np
 
 from . import exr
+from .canonical import Json, JsonObject
 from .paths import publish_bytes
 from .report import (
     Report,
     Table,
+    TableValue,
     bias_table,
     comparison_table,
     cost_table,
@@ -48,21 +50,24 @@ def encode_half_rgb(rgb: np.ndarray) -> str:
     return base64.b64encode(zlib.compress(planes.tobytes(), 9)).decode("ascii")
 
 
-def _viewer_images(store: Store, study: str, all_seeds: bool) -> tuple[list[dict], list[str]]:
+def _viewer_images(store: Store, study: str, all_seeds: bool
+                   ) -> tuple[list[JsonObject], list[str]]:
     """The references first, then each stored render naming its reference by index; plus a
     note per image file that is gone (listed on the page, not fatal). Unless `all_seeds`, only
     the lowest seed of each (algorithm, spp): other seeds differ only by noise, and leaving them
     out keeps a 256x256 study page a quarter of the size."""
     rows = [dict(row) for row in store.study_result_rows(study)]
     if not all_seeds:
-        lowest = {}
+        lowest: dict[tuple[str, int], int] = {}   # (algorithm, spp) -> its lowest seed
         for row in rows:
             key = (row["algorithm"], row["spp"])
             lowest[key] = min(lowest.get(key, row["seed"]), row["seed"])
         rows = [row for row in rows if row["seed"] == lowest[(row["algorithm"], row["spp"])]]
-    images, missing, reference_index = [], [], {}
+    images: list[JsonObject] = []   # as the page's script reads them
+    missing: list[str] = []
+    reference_index: dict[str, int | None] = {}   # path -> index in images
 
-    def add(label: str, path: str, **fields) -> int | None:
+    def add(label: str, path: str, **fields: Json) -> int | None:
         if not Path(path).is_file():
             missing.append(f"{label}: {path}")
             return None
@@ -86,11 +91,12 @@ def _viewer_images(store: Store, study: str, all_seeds: bool) -> tuple[list[dict
     return images, missing
 
 
-def _cell(value, digits: int | None) -> str:
+def _cell(value: TableValue, digits: int | None) -> str:
     """A table cell; a number's data-value sorts numerically (blank for NaN, last in either
     order)."""
     if isinstance(value, str):
         return f"<td>{html.escape(value)}</td>"
+    sortable: str | float
     if value is None or math.isnan(value):
         sortable = ""
     else:
@@ -133,7 +139,7 @@ def _plot_figures(plot_paths: list[Path]) -> str:
     return "\n".join(figures) or "<p>no plots</p>"
 
 
-def _script_json(value) -> str:
+def _script_json(value: Json) -> str:
     """JSON safe inside <script>: no '</' can end the element early."""
     return json.dumps(value, separators=(",", ":")).replace("</", "<\\/")
 

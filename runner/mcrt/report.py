@@ -8,7 +8,7 @@ import json
 import math
 from dataclasses import asdict, dataclass, field
 
-from .canonical import JsonObject
+from .canonical import Json, JsonObject
 from .measurements import Measurements, common_times, study_measurements, study_scenes
 from .store import Store
 from .suites import SuiteRow, baseline_algorithms, suite_ranking
@@ -25,13 +25,17 @@ class Column:
     digits: int | None = 4  # significant digits of a float; None: as it is
 
 
+# A table cell before it is shown: None (and NaN) for a missing number.
+TableValue = str | int | float | None
+
+
 @dataclass
 class Table:
     id: str
     title: str
     note: str               # how the numbers are computed, one or two sentences
     columns: list[Column]
-    rows: list[list]
+    rows: list[list[TableValue]]
 
 
 @dataclass
@@ -100,9 +104,10 @@ def comparison_table(m: Measurements, axes: bool = False) -> Table:
     columns += [Column("render s", "render_s", 3)]
     columns += [Column("cost s", "cost_s", 3)] if m.costs else []
     columns += [Column(f"efficiency 1/({m.metric}²·s)", "efficiency", 3)]
-    rows = []
+    rows: list[list[TableValue]] = []
     for cell in m.cells:
-        row = [cell.algorithm] + ([cell.axes.get(key, "") for key in m.axis_keys] if axes else [])
+        row: list[TableValue] = [cell.algorithm]
+        row += [cell.axes.get(key, "") for key in m.axis_keys] if axes else []
         row += [cell.spp, cell.seeds]
         for name in m.metric_names:
             estimate = cell.metrics.get(name)
@@ -122,9 +127,10 @@ def cost_table(m: Measurements) -> Table | None:
                Column("repeats", "repeats"), Column("median render s", "median_s", 4),
                Column("min s", "low_s", 4), Column("max s", "high_s", 4),
                Column("spread %", "spread_percent", 2), Column("CPU", "cpu")]
-    rows = [[c.algorithm, c.spp, c.repeats, c.median_s, c.low_s, c.high_s,
-             100.0 * (c.high_s - c.low_s) / c.median_s if c.median_s > 0 else math.nan, c.cpu]
-            for _, c in sorted(m.costs.items())]
+    rows: list[list[TableValue]] = [
+        [c.algorithm, c.spp, c.repeats, c.median_s, c.low_s, c.high_s,
+         100.0 * (c.high_s - c.low_s) / c.median_s if c.median_s > 0 else math.nan, c.cpu]
+        for _, c in sorted(m.costs.items())]
     return Table("cost", "Cost", "Each algorithm's cost job (its job at this spp, the first "
                  "seed) rendered `repeats` times, interleaved A B C A B C … with the other "
                  "algorithms', one at a time on one pinned CPU; spread = (max − min) / median. "
@@ -138,13 +144,13 @@ def slope_table(m: Measurements) -> Table:
         columns += [Column(f"{name} ∝ N^slope", f"{name}_slope", 3),
                     Column("± s.e.", f"{name}_slope_standard_error", 2)]
     columns += [Column("seeds", "seeds"), Column("N range", "spp_range")]
-    rows = []
+    rows: list[list[TableValue]] = []
     for algorithm in m.algorithms:
         slopes = [m.slopes.get((algorithm, name)) for name in m.metric_names]
         fitted = [s for s in slopes if s]
         if not fitted:
             continue
-        row = [algorithm]
+        row: list[TableValue] = [algorithm]
         for slope in slopes:
             row += [slope.slope, slope.standard_error] if slope else [None, None]
         low, high = fitted[0].spp_range
@@ -166,7 +172,7 @@ def equal_time_table(m: Measurements) -> Table | None:
                + [Column(f"{t:.3g} s", f"at_{t:.3g}_s") for t in times]
                + [Column(f"{metric} ∝ time^slope", "time_slope", 3)])
     middle = times[len(times) // 2]
-    rows = [[a, *(line.at(t) for t in times), line.slope]
+    rows: list[list[TableValue]] = [[a, *(line.at(t) for t in times), line.slope]
             for a, line in sorted(lines.items(), key=lambda item: item[1].at(middle))]
     note = (" The measured time ranges do not all overlap, so some values extrapolate the "
             "fitted lines." if extrapolated else "")
@@ -192,7 +198,7 @@ def bias_table(report: Report) -> Table | None:
                Column("% of image mean", "mean_error_percent", 2),
                Column("|mean error| / s.e.", "score", 3), Column("t band", "t_band", 3),
                Column(f"detectable at {power:.0%} power, %", "detectable_percent", 2)]
-    rows = []
+    rows: list[list[TableValue]] = []
     for cell in cells:
         check = check_bias(cell, sigmas, power)
         rows.append([cell.algorithm, cell.spp, cell.seeds, check.bias.mean_error,
@@ -217,7 +223,8 @@ def suite_table(report: Report) -> Table | None:
     columns = ([Column("algorithm", "algorithm"), Column("spp", "spp")]
                + [Column(scene, f"ratio_{scene}") for scene in scenes]
                + [Column("geometric mean", "geometric_mean")])
-    rows = [[row.algorithm, row.spp, *(row.ratios[s] for s in scenes), row.geometric_mean]
+    rows: list[list[TableValue]] = [
+        [row.algorithm, row.spp, *(row.ratios[s] for s in scenes), row.geometric_mean]
             for row in report.ranking]
     return Table("suite", "Over all scenes",
                  f"Each algorithm's mean over seeds of {metric}² divided by the baseline's "
@@ -271,7 +278,7 @@ def report_tables(report: Report) -> list[Table]:
     return tables + measured_tables(report)
 
 
-def shown(value, digits: int | None) -> str:
+def shown(value: TableValue, digits: int | None) -> str:
     """A cell as text: — for a missing or NaN number."""
     if value is None or (isinstance(value, float) and math.isnan(value)):
         return "—"
@@ -323,7 +330,7 @@ def format_markdown(report: Report, per_seed: bool = False) -> str:
     return "\n".join(lines) + "\n"
 
 
-def _csv_value(value):
+def _csv_value(value: TableValue) -> TableValue:
     return "" if value is None or (isinstance(value, float) and math.isnan(value)) else value
 
 
@@ -352,7 +359,7 @@ def format_csv(report: Report, per_seed: bool = False) -> str:
     return buffer.getvalue()
 
 
-def _finite(value):
+def _finite(value: Json) -> Json:
     """JSON has no NaN/Infinity: they become null."""
     if isinstance(value, float) and not math.isfinite(value):
         return None

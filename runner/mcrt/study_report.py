@@ -24,13 +24,13 @@ from .report import (
 )
 from .store import Store
 from .studies import integration_study, measurements_of
-from .verdict import HOLDS, NOT, NOT_SETTLED, PART
+from .verdict import HOLDS, NOT, NOT_SETTLED, PART, Outcome
 
 MARKS = {HOLDS: "✓", PART: "~", NOT: "✗", NOT_SETTLED: "?"}   # per expectation in the index
 
 
 def _git_commit() -> str:
-    def git(*args):
+    def git(*args: str) -> str:
         return subprocess.run(["git", *args], capture_output=True, text=True,
                               check=False).stdout.strip()
 
@@ -111,7 +111,7 @@ def write_study_report(store: Store, study_name: str, folder: Path, renderer_ver
     return path
 
 
-def _key_numbers(outcomes) -> str:
+def _key_numbers(outcomes: list[Outcome]) -> str:
     holding = sum(outcome.grade == HOLDS for outcome in outcomes)
     return f"{holding}/{len(outcomes)} hold: " + " · ".join(
         f"{MARKS[outcome.grade]} {outcome.short}" for outcome in outcomes)
