@@ -7,7 +7,9 @@ import json
 import os
 import sqlite3
 import sys
+from collections.abc import Sequence
 from pathlib import Path
+from typing import TYPE_CHECKING, NoReturn
 
 from . import __version__
 from .canonical import canonical_json, renderer_canonicalizer
@@ -24,13 +26,19 @@ from .paths import (
 )
 from .suites import suite_plan_errors
 
+if TYPE_CHECKING:   # imported where used: `mcrt --help` starts without them
+    from .config import Study
+    from .report import Report
+    from .store import Store
+    from .study_run import PlannedStudy
+
 EXIT_BAD_INPUT = 2
 EXIT_INTERRUPTED = 130   # 128 + SIGINT, as a shell reports Ctrl-C
 QUERY_TIMEOUT_S = 10.0
 QUERY_MAX_ROWS = 10_000
 
 
-def _load_plan(args):
+def _load_plan(args: argparse.Namespace) -> "tuple[PlannedStudy, Path]":
     """Config -> validated plan, or exit 2 with every error listed and nothing run."""
     from .job_check import check_jobs_with_renderer
     from .study_run import plan_study
@@ -62,14 +70,14 @@ def _load_plan(args):
     return plan, renderer
 
 
-def _fail(where, errors: list[str]):
+def _fail(where: object, errors: list[str]) -> NoReturn:
     for error in errors:
         print(f"{where}: {error}", file=sys.stderr)
     print(f"mcrt: {len(errors)} error(s); nothing was run", file=sys.stderr)
     sys.exit(EXIT_BAD_INPUT)
 
 
-def _open_store(args, read_only=False):
+def _open_store(args: argparse.Namespace, read_only: bool = False) -> "Store":
     from .store import Store
 
     try:
@@ -78,7 +86,7 @@ def _open_store(args, read_only=False):
         _fail("--db", [f"{args.db}: {error}"])
 
 
-def command_write_up(args):
+def command_write_up(args: argparse.Namespace) -> None:
     from .study_report import write_index, write_study_report
 
     store = _open_store(args, read_only=True)
@@ -99,7 +107,7 @@ def command_write_up(args):
         print(write_index(results))
 
 
-def command_plan(args):
+def command_plan(args: argparse.Namespace) -> None:
     from .study_run import format_seconds, summarize_plan
 
     plan, _ = _load_plan(args)
@@ -119,7 +127,7 @@ def command_plan(args):
     print(f"estimated time on {workers} workers: {format_seconds(summary.estimated_s)} ({basis})")
 
 
-def _name_clash(store, study) -> str | None:
+def _name_clash(store: "Store", study: "Study | IntegrationStudy") -> str | None:
     """Why the study's name is taken, or None: a stored study of that name with another config."""
     if store.study_id(study.name) is None:
         return None
@@ -129,7 +137,7 @@ def _name_clash(store, study) -> str | None:
     return f"name: a study named {study.name!r} with a different config is in the database"
 
 
-def command_studies(args):
+def command_studies(args: argparse.Namespace) -> None:
     from .studies import study_states
 
     if args.action == "remove":
@@ -153,7 +161,7 @@ def command_studies(args):
               .rstrip())
 
 
-def command_run(args):
+def command_run(args: argparse.Namespace) -> int:
     from .cost import measure_costs
     from .executors import make_executor
     from .report import FORMATS, build_report, format_verdict
@@ -200,7 +208,7 @@ def command_run(args):
     return _print_failures(store, plan.study.name) or (1 if cost_failures else 0)
 
 
-def _print_failures(store, study: str) -> int:
+def _print_failures(store: "Store", study: str) -> int:
     """Last, where the user looks: each failed job and reference chunk with its reason, and
     how to try them again. Returns the exit code of the run."""
     failures = [f"{row['algorithm']} spp={row['spp']} seed={row['seed']}: {row['error']}"
@@ -217,7 +225,7 @@ def _print_failures(store, study: str) -> int:
     return 0 if set(counts) == {"done"} else 1
 
 
-def _write_run_outputs(args, store, report) -> None:
+def _write_run_outputs(args: argparse.Namespace, store: "Store", report: "Report") -> None:
     """The plots and the study page `mcrt run` leaves beside the database."""
     plot_paths = []
     if not args.no_plots:
@@ -234,7 +242,7 @@ def _write_run_outputs(args, store, report) -> None:
         print(f"page: {write_html_report(store, report, page, plot_paths)}")
 
 
-def command_report(args):
+def command_report(args: argparse.Namespace) -> None:
     from .report import FORMATS, build_report
 
     store = _open_store(args, read_only=True)
@@ -255,7 +263,7 @@ def command_report(args):
                                 all_seeds=args.all_seeds))
 
 
-def command_plot(args):
+def command_plot(args: argparse.Namespace) -> None:
     from .measurements import study_measurements
     from .plot import plot_study
 
@@ -270,7 +278,7 @@ def command_plot(args):
             print(path)
 
 
-def command_query(args):
+def command_query(args: argparse.Namespace) -> int:
     from .store import QueryStopped
 
     store = _open_store(args, read_only=True)
@@ -318,10 +326,11 @@ def _version(renderer_option: str | None) -> str:
 
 
 class _VersionAction(argparse.Action):
-    def __init__(self, option_strings, dest, **kwargs):
+    def __init__(self, option_strings: Sequence[str], dest: str, **kwargs: object) -> None:
         super().__init__(option_strings, dest, nargs=0, help="print the versions and exit")
 
-    def __call__(self, parser, namespace, values, option_string=None):
+    def __call__(self, parser: argparse.ArgumentParser, namespace: argparse.Namespace,
+                 values: object, option_string: str | None = None) -> None:
         print(_version(None))
         parser.exit()
 
@@ -339,22 +348,22 @@ EXAMPLES = {
 }
 
 
-def _parser():
+def _parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(prog="mcrt", description=__doc__)
     parser.add_argument("--version", action=_VersionAction)
     commands = parser.add_subparsers(dest="command", required=True)
 
-    def command(name: str, help_text: str):
+    def command(name: str, help_text: str) -> argparse.ArgumentParser:
         return commands.add_parser(name, help=help_text, description=help_text,
                                    epilog=f"example:\n  {EXAMPLES[name]}",
                                    formatter_class=argparse.RawDescriptionHelpFormatter)
 
-    def with_db(command):
+    def with_db(command: argparse.ArgumentParser) -> argparse.ArgumentParser:
         command.add_argument("--db", type=Path, default=DEFAULT_DB,
                              help=f"SQLite database (default {DEFAULT_DB}, in the working folder)")
         return command
 
-    def with_config(command):
+    def with_config(command: argparse.ArgumentParser) -> argparse.ArgumentParser:
         command.add_argument("config", help="study config (JSON, docs/config.md)")
         command.add_argument("--renderer", help=RENDERER_HELP)
         command.add_argument("--jobs", type=int, help="parallel jobs (default: all cores)")
@@ -417,7 +426,7 @@ def _parser():
     return parser
 
 
-def main(argv=None) -> int:
+def main(argv: Sequence[str] | None = None) -> int:
     args = _parser().parse_args(argv)
     if getattr(args, "jobs", None) is not None and args.jobs < 1:
         _fail("--jobs", [f"expected an integer >= 1, got {args.jobs}"])
