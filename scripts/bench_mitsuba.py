@@ -1,283 +1,320 @@
 #!/usr/bin/env python3
-"""Time Mitsuba 3 on our Cornell box, at the settings of `mcrt-render bench`.
+"""mcrt-render against Mitsuba 3, side by side in one run: paths per second and error per second.
 
-The README compares our speed with Mitsuba 3; this script is how that number is measured on the
-machine at hand instead of quoted. It reads configs/scenes/cornell-box.gltf itself (json + numpy),
-builds the same scene with `mi.load_dict` and times `mi.render` for the `scalar_rgb` and
-`llvm_ad_rgb` variants at 1 and 2 threads: 256x256, independent sampler, box filter, path tracer
-with NEE + MIS, 5 bounces, throughput Russian roulette from the 4th surface hit.
+Prints markdown tables to stdout, headed by the machine, the date, the versions and the command:
 
-Mitsuba is an optional, benchmark-only dependency: it is not in the project's venv. Install it
-into a venv of its own (Python 3.11) and run the script from the repository root with it:
+1. **Paths per second** on the Cornell box and the 1M-triangle heavy scene, at 1 and 2 threads,
+   equal work for both: 256², 64 spp, max_depth 5 (= Mitsuba's 6), NEE + MIS, no roulette,
+   independent sampler, box filter; paths = pixels × spp. The renderers alternate (mcrt, Mitsuba,
+   mcrt, ...) for --repeats renders each after one untimed warm-up render each (Mitsuba's llvm
+   variant JIT-compiles its kernels in it). Timed is what a user waits for, scene load and BVH
+   build excluded for both: mcrt-render's own `timings.render_s` from its result line; for
+   Mitsuba `mi.render` up to the evaluated image (`dr.eval` + `dr.sync_thread`), after
+   `mi.load_dict`. 1-thread renders are pinned to the last CPU (both renderers), so a pool that
+   also works on its calling thread cannot use a second core. The same renders check that both
+   renderers estimate the same image: the image means must agree within 4 standard errors and
+   0.5 %, else the script ends with exit 1 (after printing everything).
+2. **Error per second** on the Cornell box at 64 and 256 spp, at 2 threads: each renderer's
+   images against one converged reference rendered by mcrt-render (independent sampler, so its
+   per-pixel variance AOV is unbiased and is subtracted from every MSE). mcrt uses its
+   Owen-scrambled Sobol sampler; Mitsuba every sampler of --mitsuba-samplers, all printed, its
+   best by each metric the yardstick. MSE over all pixels and channels, and over the pixels the
+   emitter mask leaves (docs/job.md: a pixel is marked when the reference's `emitter_fraction`
+   of it or of a neighbour is above 0), averaged over --seeds seeds; efficiency = 1 / (MSE × s),
+   s the median render time as in 1.
 
-    python3 -m venv /tmp/mitsuba-venv
-    /tmp/mitsuba-venv/bin/pip install mitsuba numpy
-    /tmp/mitsuba-venv/bin/python scripts/bench_mitsuba.py --repeats 5
-    /tmp/mitsuba-venv/bin/python scripts/bench_mitsuba.py --compare-mcrt build/bin/mcrt-render
+Mitsuba is a benchmark-only dependency, not in the project's venv. Install it into a venv of its
+own (Python 3.11), build mcrt-render as shipped (Release), and run from the repository root:
 
-The llvm variant JIT-compiles through the system's libLLVM, found at run time. Dr.Jit 1.5 emits
-`llvm.minimum`, which the x86 backend of LLVM 14 and 15 (Debian 12's default) cannot select:
-the process aborts with "LLVM ERROR: Cannot select ... fminimum". This script probes for that in
-a subprocess and skips the variant with a message; point Dr.Jit at LLVM 19 to run it, e.g.
-without installing anything system-wide:
+    python3 -m venv /tmp/mitsuba-venv && /tmp/mitsuba-venv/bin/pip install mitsuba numpy
+    cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE=Release
+    cmake --build build --target mcrt-render
+    /tmp/mitsuba-venv/bin/python scripts/bench_mitsuba.py            # ~15 min on 2 idle cores
+    /tmp/mitsuba-venv/bin/python scripts/bench_mitsuba.py --quick    # a minute: checks the script
+
+The reference is cached at --reference (rendered there when missing; a sidecar .job.json says
+how, and a cached file rendered differently is rendered again). The llvm variant JIT-compiles
+through the system's libLLVM, found at run time. Dr.Jit 1.5 emits `llvm.minimum`, which the x86
+backend of LLVM 14 and 15 (Debian 12's default) cannot select ("LLVM ERROR: Cannot select ...
+fminimum"); the script probes for that in a subprocess and stops with a message. Point Dr.Jit at
+LLVM 19 without installing anything system-wide:
 
     apt-get download libllvm19 && dpkg -x libllvm19_*.deb /tmp/llvm19
     export DRJIT_LIBLLVM_PATH=/tmp/llvm19/usr/lib/x86_64-linux-gnu/libLLVM.so.19.1
-
-`--compare-mcrt` also renders the scene with mcrt-render at the largest --spp and prints both
-images' mean pixel value: the two renderers estimate the same integral, so the means must agree
-within noise.
 """
 
 import argparse
-import base64
-import json
-import math
-import statistics
-import subprocess
+import os
 import sys
-import tempfile
-import time
 from pathlib import Path
 
 try:
+    import bench_mitsuba_runs as runs
     import drjit as dr
     import mitsuba as mi
     import numpy as np
+    from bench_mitsuba_scene import make_scene, read_scene
 except ImportError as error:
-    print(f"bench_mitsuba: cannot import mitsuba or numpy ({error}); install them with `pip install mitsuba numpy` "
-          "in a separate venv, see this script's docstring", file=sys.stderr)
+    print(
+        f"bench_mitsuba: cannot import mitsuba or numpy ({error}); install them with "
+        "`pip install mitsuba numpy` "
+        "in a separate venv, see this script's docstring",
+        file=sys.stderr,
+    )
     sys.exit(2)
 
-RESOLUTION = 256
-# Our max_depth 5 counts bounces after the camera ray; Mitsuba's max_depth counts the camera
-# segment too (1 = emitters seen directly), so 6 is the same path length.
-MAX_DEPTH = 6
-# Our roulette (start_depth 3) decides at surface hit 3 (0 = first hit), after sampling that
-# hit's BSDF, on the throughput including it. Mitsuba's path integrator increments `depth` right
-# after sampling the BSDF at a hit (first hit: depth becomes 1) and then applies roulette if
-# depth >= rr_depth ("if set to 1, path generation may cease after directly visible surfaces").
-# So hit k is rouletted when k + 1 >= rr_depth: rr_depth 4 matches our hit 3. (Survival differs a
-# little: Mitsuba uses min(max throughput, 0.95), we use clamp(max throughput, 0.05, 1).)
-RR_DEPTH = 4
-
-COMPONENTS = {5121: np.uint8, 5123: np.uint16, 5125: np.uint32, 5126: np.float32}
-WIDTHS = {"SCALAR": 1, "VEC3": 3, "VEC4": 4, "MAT4": 16}
+MCRT_SAMPLER = {"type": "sobol", "randomize": "owen"}  # mcrt's best per sample (docs/samplers.md)
+MITSUBA_SAMPLERS = ["independent", "stratified", "multijitter", "orthogonal", "ldsampler"]
+MEAN_TOLERANCE_SE, MEAN_TOLERANCE_REL = 4.0, 0.005
 
 
-# ---------------------------------------------------------------- glTF (only what this scene uses)
-def load_buffers(gltf, directory):
-    buffers = []
-    for buffer in gltf["buffers"]:
-        uri = buffer["uri"]
-        if uri.startswith("data:"):  # embedded: data:application/octet-stream;base64,...
-            buffers.append(base64.b64decode(uri.split(",", 1)[1]))
-        else:  # sidecar .bin next to the .gltf
-            buffers.append((directory / uri).read_bytes())
-    return buffers
+def parse_args():
+    parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    parser.add_argument(
+        "--mcrt", default="build/bin/mcrt-render", type=Path, help="the mcrt-render to time"
+    )
+    parser.add_argument(
+        "--scenes",
+        nargs="+",
+        type=Path,
+        default=[Path("configs/scenes/cornell-box.gltf"), Path("configs/scenes/heavy-1m.glb")],
+        help="scenes of the paths/s tables; the error table uses the first",
+    )
+    parser.add_argument("--resolution", type=int, default=256)
+    parser.add_argument(
+        "--spp", type=int, default=64, help="samples per pixel of the paths/s renders"
+    )
+    parser.add_argument(
+        "--repeats", type=int, default=5, help="timed renders per renderer and configuration"
+    )
+    parser.add_argument("--threads", type=int, nargs="+", default=[1, 2])
+    parser.add_argument(
+        "--scalar", action="store_true", help="also time Mitsuba's scalar_rgb (slow)"
+    )
+    parser.add_argument("--error-spp", type=int, nargs="+", default=[64, 256])
+    parser.add_argument("--error-threads", type=int, default=2)
+    parser.add_argument(
+        "--seeds", type=int, default=4, help="seeds the error table's MSE is averaged over"
+    )
+    parser.add_argument("--mitsuba-samplers", nargs="+", default=MITSUBA_SAMPLERS)
+    parser.add_argument("--reference-spp", type=int, default=4096)
+    parser.add_argument(
+        "--reference",
+        type=Path,
+        help="converged reference EXR: used if it exists (and, when "
+        "it has a .job.json beside it, was rendered as this run's would be), else rendered "
+        "there; default build/bench_mitsuba/cornell-RESpx-SPPspp.exr",
+    )
+    parser.add_argument("--only", choices=["speed", "error"], help="run only one of the two parts")
+    parser.add_argument(
+        "--quick",
+        action="store_true",
+        help="64², 2 repeats, small spp and reference: "
+        "checks the script end to end in about a minute; the numbers mean nothing",
+    )
+    args = parser.parse_args()
+    if args.quick:
+        args.resolution, args.spp, args.repeats, args.error_spp = 64, 8, 2, [4, 16]
+        args.seeds, args.reference_spp = 2, 256
+    if args.reference is None:
+        args.reference = Path(
+            f"build/bench_mitsuba/cornell-{args.resolution}px-{args.reference_spp}spp.exr"
+        )
+    return args
 
 
-def read_accessor(gltf, buffers, index):
-    accessor = gltf["accessors"][index]
-    view = gltf["bufferViews"][accessor["bufferView"]]
-    dtype = np.dtype(COMPONENTS[accessor["componentType"]])
-    width = WIDTHS[accessor["type"]]
-    stride = view.get("byteStride", dtype.itemsize * width)
-    start = view.get("byteOffset", 0) + accessor.get("byteOffset", 0)
-    raw = np.frombuffer(buffers[view["buffer"]], np.uint8, stride * (accessor["count"] - 1) +
-                        dtype.itemsize * width, start)
-    # Rows of `stride` bytes, each starting with `width` components: handles interleaved views.
-    rows = np.lib.stride_tricks.as_strided(raw, (accessor["count"], dtype.itemsize * width), (stride, 1))
-    return np.ascontiguousarray(rows).view(dtype).reshape(accessor["count"], width)
-
-
-def node_matrix(node):
-    if "matrix" in node:
-        return np.array(node["matrix"], dtype=np.float64).reshape(4, 4).T  # glTF is column-major
-    x, y, z, w = node.get("rotation", [0.0, 0.0, 0.0, 1.0])
-    rotation = np.array([[1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w)],
-                         [2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w)],
-                         [2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y)]])
-    m = np.eye(4)
-    m[:3, :3] = rotation * np.array(node.get("scale", [1.0, 1.0, 1.0]))  # R * S (scales columns)
-    m[:3, 3] = node.get("translation", [0.0, 0.0, 0.0])
-    return m
-
-
-def walk_nodes(gltf):
-    """Yields (node, world matrix) for every node of the default scene, parents before children."""
-    stack = [(i, np.eye(4)) for i in gltf["scenes"][gltf.get("scene", 0)]["nodes"]]
-    while stack:
-        index, parent = stack.pop()
-        node = gltf["nodes"][index]
-        world = parent @ node_matrix(node)
-        yield node, world
-        stack.extend((child, world) for child in node.get("children", []))
-
-
-def read_scene(path):
-    """Returns (primitives, camera): primitives as dicts of world-space positions, triangle
-    indices, RGB reflectance and RGB emitted radiance; camera as (world matrix, yfov, znear)."""
-    gltf = json.loads(path.read_text())
-    buffers = load_buffers(gltf, path.parent)
-    primitives, camera = [], None
-    for node, world in walk_nodes(gltf):
-        if "camera" in node and camera is None:  # job default: camera 0 in node order
-            perspective = gltf["cameras"][node["camera"]]["perspective"]
-            camera = (world, perspective["yfov"], perspective.get("znear", 1e-2))
-        for primitive in gltf["meshes"][node["mesh"]]["primitives"] if "mesh" in node else []:
-            if primitive.get("mode", 4) != 4:
-                raise SystemExit(f"bench_mitsuba: only triangle lists are supported ({path})")
-            positions = read_accessor(gltf, buffers, primitive["attributes"]["POSITION"]).astype(np.float64)
-            positions = positions @ world[:3, :3].T + world[:3, 3]
-            if "indices" in primitive:
-                faces = read_accessor(gltf, buffers, primitive["indices"]).reshape(-1, 3).astype(np.uint32)
-            else:
-                faces = np.arange(len(positions), dtype=np.uint32).reshape(-1, 3)
-            if np.linalg.det(world[:3, :3]) < 0:  # a mirroring transform flips the winding
-                faces = faces[:, ::-1].copy()
-            material = gltf["materials"][primitive["material"]] if "material" in primitive else {}
-            base = material.get("pbrMetallicRoughness", {}).get("baseColorFactor", [1.0, 1.0, 1.0, 1.0])
-            strength = material.get("extensions", {}).get("KHR_materials_emissive_strength", {}) \
-                               .get("emissiveStrength", 1.0)
-            emission = [c * strength for c in material.get("emissiveFactor", [0.0, 0.0, 0.0])]
-            primitives.append({"name": f"{node.get('name', 'node')}_{len(primitives)}", "positions": positions,
-                               "faces": faces, "reflectance": base[:3], "emission": emission,
-                               "double_sided": material.get("doubleSided", False)})
-    if camera is None:
-        raise SystemExit(f"bench_mitsuba: {path} has no camera node")
-    return primitives, camera
-
-
-# ---------------------------------------------------------------- Mitsuba scene
-def make_mesh(primitive):
-    # Our renderer reflects on whichever side is seen; Mitsuba's `diffuse` is one-sided (black
-    # from the back), hence `twosided`.
-    props = mi.Properties()
-    props["bsdf"] = mi.load_dict({"type": "twosided", "material": {
-        "type": "diffuse", "reflectance": {"type": "rgb", "value": primitive["reflectance"]}}})
-    if any(c > 0.0 for c in primitive["emission"]):
-        if primitive["double_sided"]:
-            raise SystemExit("bench_mitsuba: double-sided emitters are not supported (Mitsuba's are one-sided)")
-        # Both renderers emit on the side of the face normal cross(p1 - p0, p2 - p0), i.e. the face
-        # whose counter-clockwise winding faces the viewer; a mesh without vertex normals uses
-        # exactly that normal in Mitsuba, so no flip_normals is needed.
-        props["emitter"] = mi.load_dict({"type": "area", "radiance": {"type": "rgb", "value": primitive["emission"]}})
-    mesh = mi.Mesh(primitive["name"], len(primitive["positions"]), len(primitive["faces"]), props=props,
-                   has_vertex_normals=False)
-    params = mi.traverse(mesh)
-    # The buffers' own array types: dynamic CPU arrays in scalar variants, JIT arrays in llvm ones.
-    for key, values in (("vertex_positions", primitive["positions"].astype(np.float32)), ("faces", primitive["faces"])):
-        params[key] = type(params[key])(values.ravel())
-    params.update()
-    return mesh
-
-
-def make_scene(primitives, camera):
-    world, yfov, znear = camera
-    origin = world[:3, 3]
-    forward = world[:3, :3] @ np.array([0.0, 0.0, -1.0])  # glTF cameras look down -Z, +Y up
-    up = world[:3, :3] @ np.array([0.0, 1.0, 0.0])
-    scene = {
-        "type": "scene",
-        "integrator": {"type": "path", "max_depth": MAX_DEPTH, "rr_depth": RR_DEPTH},
-        "sensor": {
-            "type": "perspective", "fov_axis": "y", "fov": math.degrees(yfov), "near_clip": znear,
-            # look_at gives the same image orientation as the glTF camera (camera +X = image right).
-            "to_world": mi.ScalarTransform4f().look_at(origin=origin.tolist(), target=(origin + forward).tolist(),
-                                                       up=up.tolist()),
-            "film": {"type": "hdrfilm", "width": RESOLUTION, "height": RESOLUTION, "pixel_format": "rgb",
-                     "rfilter": {"type": "box"}},
-            "sampler": {"type": "independent", "sample_count": 4},
-        },
-        # No environment emitter: rays that leave the box see black, like our background [0, 0, 0].
-    }
-    for primitive in primitives:
-        scene[primitive["name"]] = make_mesh(primitive)
-    return mi.load_dict(scene)
-
-
-def llvm_works(variant):
-    """Whether the JIT variant compiles a kernel with a float minimum (as the path integrator's
-    roulette does), tried in a subprocess because an unsupported LLVM aborts the process."""
-    probe = (f"import drjit as dr, mitsuba as mi; mi.set_variant('{variant}'); "
-             "print(dr.minimum(mi.Float(1, 2) * 2, 0.95))")
-    result = subprocess.run([sys.executable, "-c", probe], capture_output=True, text=True)
+def check_llvm_variant():
+    """The llvm variant, or an exit with the reason: an unsupported libLLVM aborts the process,
+    so a kernel with a float minimum (as the path integrator emits) is compiled in a subprocess."""
+    variant = "llvm_ad_rgb"
+    if variant not in mi.variants():
+        raise SystemExit(f"bench_mitsuba: this Mitsuba build has no {variant}")
+    probe = (
+        f"import drjit as dr, mitsuba as mi; mi.set_variant('{variant}'); "
+        "print(dr.minimum(mi.Float(1, 2) * 2, 0.95))"
+    )
+    result = runs.run_quietly([sys.executable, "-c", probe])
     if result.returncode != 0:
-        print(f"{variant:<12} skipped: its kernels do not compile with this libLLVM ({result.stderr.splitlines()[0]}); "
-              "set DRJIT_LIBLLVM_PATH to LLVM 19, see this script's docstring")
-    return result.returncode == 0
+        raise SystemExit(
+            f"bench_mitsuba: {variant}'s kernels do not compile with this libLLVM "
+            f"({result.stderr.strip().splitlines()[-1:]}); set DRJIT_LIBLLVM_PATH to LLVM 19, "
+            "see this script's docstring"
+        )
+    return variant
 
 
-def render(scene, spp, seed):
-    image = mi.render(scene, spp=spp, seed=seed)
-    return np.array(image)  # forces evaluation of the (lazy, in JIT variants) image
+def mitsuba_renderer(variant, scene, label=None):
+    def render(spp, seed, threads):
+        mi.set_variant(variant)
+        dr.set_thread_count(threads)
+        with runs.pinned_if_single(threads):
+            return runs.mitsuba_render(scene, spp, seed)
+
+    return label or f"Mitsuba {variant}", render
 
 
-# ---------------------------------------------------------------- mcrt-render, for the mean pixel
-def mcrt_mean(binary, scene_path, spp):
-    with tempfile.TemporaryDirectory() as directory:
-        exr = Path(directory) / "mcrt.exr"
-        # The bench's settings; roulette mode throughput / start_depth 3 are the job defaults.
-        job = {"scene": str(scene_path), "resolution": [RESOLUTION, RESOLUTION], "spp": spp,
-               "sampler": {"type": "independent"}, "integrator": {"max_depth": MAX_DEPTH - 1, "nee": True},
-               "output": {"exr": str(exr)}}
-        subprocess.run([binary, "render", "-"], input=json.dumps(job), text=True, check=True,
-                       stdout=subprocess.DEVNULL)
-        # Mitsuba reads EXR too; keep R, G, B only.
-        return float(np.array(mi.Bitmap(str(exr))).reshape(RESOLUTION, RESOLUTION, -1)[..., :3].mean())
+def mcrt_renderer(args, scene_path, sampler, label="mcrt-render"):
+    def render(spp, seed, threads):
+        return runs.mcrt_render(
+            args.mcrt,
+            {
+                "scene": str(scene_path),
+                "resolution": [args.resolution] * 2,
+                "spp": spp,
+                "seed": seed,
+                "threads": threads,
+                "sampler": sampler,
+                "integrator": runs.MCRT_INTEGRATOR,
+            },
+        )
+
+    return label, render
+
+
+# ---------------------------------------------------------------- 1. paths per second
+def speed_part(args, variants):
+    """Paths/s rows and the mean check's rows for every scene; returns whether the check passed."""
+    speed_rows, mean_rows, agreed = [], [], True
+    for scene_path in args.scenes:
+        primitives, camera = read_scene(scene_path)
+        renderers = [mcrt_renderer(args, scene_path, {"type": "independent"})]
+        for variant in variants:
+            mi.set_variant(variant)
+            scene, load_s = runs.timed(
+                make_scene,
+                primitives,
+                camera,
+                resolution=args.resolution,
+                max_depth=runs.MITSUBA_MAX_DEPTH,
+                sampler="independent",
+                spp=args.spp,
+            )
+            print(
+                f"{scene_path.name}: {sum(len(p['faces']) for p in primitives):,} triangles; "
+                f"Mitsuba {variant} load_dict {load_s:.2f} s (not timed)",
+                file=sys.stderr,
+            )
+            renderers.append(mitsuba_renderer(variant, scene))
+        means = {label: [] for label, _ in renderers}
+        for threads in args.threads:
+            samples = runs.alternate(renderers, args.spp, threads, args.repeats)
+            paths = args.resolution**2 * args.spp
+            rates = {label: [paths / s for s, _ in results] for label, results in samples.items()}
+            for label, results in samples.items():
+                means[label] += [float(image.mean()) for _, image in results]
+            speed_rows += runs.speed_rows(scene_path.name, threads, rates, renderers[0][0])
+        rows, ok = runs.mean_check(
+            scene_path.name, means, renderers[0][0], MEAN_TOLERANCE_SE, MEAN_TOLERANCE_REL
+        )
+        mean_rows += rows
+        agreed &= ok
+    print(
+        f"\n### Paths per second ({args.resolution}², {args.spp} spp, max_depth 5, NEE + MIS, "
+        f"no roulette, independent sampler, box filter; median and range of {args.repeats} "
+        "alternating renders after a "
+        "warm-up that includes JIT compilation; scene load and BVH build excluded for both)\n"
+    )
+    runs.print_table(
+        ["scene", "threads", "renderer", "paths/s (median)", "range", "mcrt / this"], speed_rows
+    )
+    print(
+        f"\n### Check: the same image (mean pixel over every render above; fail beyond "
+        f"{MEAN_TOLERANCE_SE:g} standard errors or {100 * MEAN_TOLERANCE_REL:g} %)\n"
+    )
+    runs.print_table(
+        ["scene", "renderer", "mean pixel", "± s.e.", "against mcrt", "standard errors", "check"],
+        mean_rows,
+    )
+    return agreed
+
+
+# ---------------------------------------------------------------- 2. error per second
+def error_part(args, variant):
+    scene_path = args.scenes[0]
+    reference = runs.reference_image(args, scene_path)
+    mask = runs.emitter_mask(reference["emitter_fraction"])
+    print(
+        f"\n### Error per second ({scene_path.name}, {args.resolution}², {args.error_threads} "
+        f"threads, MSE averaged over {args.seeds} seeds, seconds = median render time; reference: "
+        f"mcrt-render {reference['spp']} spp independent, its variance subtracted; masked: the "
+        f"{int((~mask).sum())} of "
+        f"{mask.size} pixels the emitter mask leaves)\n"
+    )
+    primitives, camera = read_scene(scene_path)
+    mi.set_variant(variant)
+    rows, noise_rows = [], []
+    for spp in args.error_spp:
+        renderers = [mcrt_renderer(args, scene_path, MCRT_SAMPLER, "mcrt-render sobol owen")]
+        scenes = []
+        for sampler in args.mitsuba_samplers:
+            scene = make_scene(
+                primitives,
+                camera,
+                resolution=args.resolution,
+                max_depth=runs.MITSUBA_MAX_DEPTH,
+                sampler=sampler,
+                spp=spp,
+            )
+            scenes.append(scene)
+            renderers.append(mitsuba_renderer(variant, scene, f"Mitsuba {variant} {sampler}"))
+        samples = runs.alternate(renderers, spp, args.error_threads, args.seeds)
+        errors = {
+            runs.label_with_spp(label, scene, spp): runs.errors(results, reference, mask)
+            for (label, results), scene in zip(samples.items(), [None, *scenes], strict=True)
+        }
+        rows += runs.error_rows(spp, errors)
+        noise_rows.append(runs.reference_noise_row(spp, reference, mask, errors))
+    runs.print_table(
+        [
+            "renderer and sampler",
+            "spp",
+            "MSE",
+            "MSE masked",
+            "seconds",
+            "1/(MSE·s)",
+            "vs Mitsuba best",
+            "1/(MSE masked·s)",
+            "vs Mitsuba best",
+        ],
+        rows,
+    )
+    print(
+        "\nThe reference's own noise (its variance AOV, mean over pixels), subtracted above; "
+        "shown against the smallest MSE at each spp:\n"
+    )
+    runs.print_table(
+        ["spp", "reference variance", "of smallest MSE", "masked", "of smallest masked MSE"],
+        noise_rows,
+    )
 
 
 def main():
-    parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
-    parser.add_argument("--scene", default="configs/scenes/cornell-box.gltf", type=Path)
-    parser.add_argument("--spp", type=int, nargs="+", default=[4, 64], help="4 = our bench; "
-                        "larger spp amortizes the llvm variant's per-launch overhead")
-    parser.add_argument("--repeats", type=int, default=5, help="timed renders; the median is reported")
-    parser.add_argument("--threads", type=int, nargs="+", default=[1, 2])
-    parser.add_argument("--variants", nargs="+", default=["scalar_rgb", "llvm_ad_rgb"])
-    parser.add_argument("--compare-mcrt", metavar="MCRT_RENDER", help="also render with this mcrt-render")
-    args = parser.parse_args()
-
-    primitives, camera = read_scene(args.scene)
-    print(f"Mitsuba {mi.__version__} (Dr.Jit {dr.__version__}), {args.scene}: "
-          f"{sum(len(p['faces']) for p in primitives)} triangles, {RESOLUTION}x{RESOLUTION}, "
-          f"path max_depth {MAX_DEPTH} rr_depth {RR_DEPTH}, independent, box filter, median of {args.repeats}")
-    print(f"{'variant':<12} {'threads':>7} {'spp':>5} {'seconds':>9} {'paths/s':>9} {'mean pixel':>10}")
-    means = {}
-    for variant in args.variants:
-        if variant not in mi.variants():
-            print(f"{variant:<12} not available in this Mitsuba build")
-            continue
-        if variant.startswith("llvm") and not llvm_works(variant):
-            continue
-        mi.set_variant(variant)
-        scene = make_scene(primitives, camera)
-        for threads in args.threads:
-            # Dr.Jit's thread pool runs both the scalar variant's render blocks and the llvm
-            # variant's kernels (default: all cores).
-            dr.set_thread_count(threads)
-            for spp in args.spp:
-                render(scene, spp, seed=0)  # warm-up: JIT compilation, kernel cache, scene build
-                times = []
-                for repeat in range(args.repeats):
-                    start = time.perf_counter()
-                    image = render(scene, spp, seed=repeat + 1)
-                    times.append(time.perf_counter() - start)
-                seconds = statistics.median(times)
-                mean = float(image[..., :3].mean())  # of the last timed render
-                means[(variant, spp)] = mean
-                print(f"{variant:<12} {threads:>7} {spp:>5} {seconds:>9.4f} "
-                      f"{RESOLUTION * RESOLUTION * spp / seconds / 1e6:>8.2f}M {mean:>10.5f}")
-
-    if args.compare_mcrt:
-        spp = max(args.spp)
-        mean = mcrt_mean(args.compare_mcrt, args.scene, spp)
-        print(f"\nmcrt-render at {spp} spp: mean pixel {mean:.5f}")
-        for (variant, s), m in means.items():
-            if s == spp:
-                print(f"  {variant}: {m:.5f} ({100 * (m / mean - 1):+.2f} % against mcrt-render)")
+    args = parse_args()
+    if not os.access(args.mcrt, os.X_OK):
+        raise SystemExit(
+            f"bench_mitsuba: --mcrt {args.mcrt} is not an executable mcrt-render; build it "
+            "(see this script's docstring) or point --mcrt at one"
+        )
+    variant = check_llvm_variant()
+    mi.set_log_level(
+        mi.LogLevel.Error
+    )  # its warnings would land in the markdown; see label_with_spp
+    runs.print_header(args.mcrt)
+    variants = [variant] + (["scalar_rgb"] if args.scalar else [])
+    agreed = True
+    if args.only != "error":
+        agreed = speed_part(args, variants)
+    if args.only != "speed":
+        error_part(args, variant)
+    if not agreed:
+        print(
+            "bench_mitsuba: the renderers' mean images disagree (see the check table): the scenes "
+            "they render are not the same, so the comparison above is void",
+            file=sys.stderr,
+        )
+        sys.exit(1)
 
 
 if __name__ == "__main__":
+    np.seterr(all="raise")
     main()

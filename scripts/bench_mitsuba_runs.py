@@ -1,0 +1,334 @@
+"""Renders, timings, error metrics and tables for scripts/bench_mitsuba.py (see its docstring)."""
+
+import contextlib
+import datetime
+import json
+import math
+import os
+import platform
+import shlex
+import statistics
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+import drjit as dr
+import mitsuba as mi
+import numpy as np
+
+# Our max_depth 5 counts bounces after the camera ray; Mitsuba's max_depth counts the camera
+# segment too (1 = emitters seen directly), so 6 is the same path length.
+MCRT_INTEGRATOR = {"max_depth": 5, "nee": True, "mis": True, "roulette": {"mode": "off"}}
+MITSUBA_MAX_DEPTH = 6
+REFERENCE_SEED = 1 << 20  # apart from the test renders' seeds 0, 1, 2, ...
+
+
+def run_quietly(command, stdin=None):
+    return subprocess.run(command, input=stdin, capture_output=True, text=True)
+
+
+def timed(function, *args, **kwargs):
+    start = time.perf_counter()
+    value = function(*args, **kwargs)
+    return value, time.perf_counter() - start
+
+
+# ---------------------------------------------------------------- renders
+def read_exr(path):
+    """Every channel of an EXR by name, as (height, width) float64 arrays (Mitsuba reads EXR)."""
+    # Mitsuba 3.9.1's EXR reader hangs when Dr.Jit's pool has a single thread.
+    threads = dr.thread_count()
+    dr.set_thread_count(max(threads, 2))
+    bitmap = mi.Bitmap(str(path))
+    dr.set_thread_count(threads)
+    pixels = np.array(bitmap, dtype=np.float64).reshape(bitmap.height(), bitmap.width(), -1)
+    return {field.name: pixels[..., i] for i, field in enumerate(bitmap.struct_())}
+
+
+def rgb(channels):
+    return np.stack([channels[c] for c in "RGB"], axis=-1)
+
+
+def pinning(threads):
+    """The command prefix that runs a 1-thread mcrt-render on the last CPU only ([] otherwise)."""
+    return ["taskset", "-c", str(max(os.sched_getaffinity(0)))] if threads == 1 else []
+
+
+def mcrt_run(binary, job):
+    """Runs one job; returns its result line, or exits with mcrt-render's own message."""
+    result = run_quietly(
+        [*pinning(job.get("threads", 0)), str(binary), "render", "-"], json.dumps(job)
+    )
+    lines = result.stdout.strip().splitlines()
+    line = json.loads(lines[-1]) if lines else {}
+    if result.returncode != 0 or line.get("status") != "ok":
+        raise SystemExit(
+            f"bench_mitsuba: mcrt-render failed (exit {result.returncode}): "
+            f"{line.get('message') or result.stderr.strip()}"
+        )
+    return line
+
+
+def mcrt_render(binary, job):
+    """(render seconds as mcrt-render reports them, scene load and BVH build excluded; RGB)."""
+    with tempfile.TemporaryDirectory() as directory:
+        exr = Path(directory) / "mcrt.exr"
+        line = mcrt_run(binary, {**job, "output": {"exr": str(exr)}})
+        return line["timings"]["render_s"], rgb(read_exr(exr))
+
+
+def mitsuba_render(scene, spp, seed):
+    """(seconds of mi.render up to the evaluated image; RGB image)."""
+    start = time.perf_counter()
+    image = mi.render(scene, spp=spp, seed=seed)
+    dr.eval(image)  # JIT variants are lazy: the kernels run here
+    dr.sync_thread()
+    seconds = time.perf_counter() - start
+    return seconds, np.array(image, dtype=np.float64)[..., :3]
+
+
+def alternate(renderers, spp, threads, repeats):
+    """{label: [(seconds, image)] for seeds 1..repeats}: one untimed warm-up render each (seed 0),
+    then the renderers in turn, A B C A B C ..., so load drifting over the run hits all alike."""
+    for _, render in renderers:
+        render(spp, 0, threads)
+    samples = {label: [] for label, _ in renderers}
+    for seed in range(1, repeats + 1):
+        for label, render in renderers:
+            samples[label].append(render(spp, seed, threads))
+    return samples
+
+
+@contextlib.contextmanager
+def pinned_if_single(threads):
+    """With 1 thread, every thread of this process (Dr.Jit's pool too) runs on the last CPU only."""
+    if threads != 1:
+        yield
+        return
+    cpus = os.sched_getaffinity(0)
+    tasks = [int(task) for task in os.listdir("/proc/self/task")]
+    for task in tasks:
+        os.sched_setaffinity(task, {max(cpus)})
+    try:
+        yield
+    finally:
+        for task in os.listdir("/proc/self/task"):
+            os.sched_setaffinity(int(task), cpus)
+
+
+# ---------------------------------------------------------------- the reference and the errors
+def reference_image(args, scene_path):
+    """The reference's channels, rendered by mcrt-render into args.reference unless a matching
+    one is there; 'spp' is the sample count as a label."""
+    job = {
+        "scene": str(scene_path),
+        "resolution": [args.resolution] * 2,
+        "spp": args.reference_spp,
+        "seed": REFERENCE_SEED,
+        "sampler": {"type": "independent"},
+        "integrator": MCRT_INTEGRATOR,
+    }
+    sidecar = Path(f"{args.reference}.job.json")
+    if args.reference.exists() and (not sidecar.exists() or json.loads(sidecar.read_text()) == job):
+        print(
+            f"reference: {args.reference} (cached"
+            f"{'' if sidecar.exists() else ', how it was rendered unknown'})",
+            file=sys.stderr,
+        )
+        spp = job["spp"] if sidecar.exists() else "?"
+    else:
+        args.reference.parent.mkdir(parents=True, exist_ok=True)
+        print(f"reference: rendering {args.reference} ({args.reference_spp} spp)", file=sys.stderr)
+        line = mcrt_run(
+            args.mcrt,
+            {
+                **job,
+                "threads": args.error_threads,
+                "output": {"exr": str(args.reference), "aovs": True},
+            },
+        )
+        print(f"reference: {line['timings']['total_s']:.1f} s", file=sys.stderr)
+        sidecar.write_text(json.dumps(job, indent=1) + "\n")
+        spp = job["spp"]
+    channels = read_exr(args.reference)
+    if "emitter_fraction" not in channels or channels["R"].shape != (args.resolution,) * 2:
+        raise SystemExit(
+            f"bench_mitsuba: --reference {args.reference} is not a {args.resolution}² EXR of "
+            "mcrt-render >= 0.3.0 (it needs the emitter_fraction channel)"
+        )
+    variance = (
+        rgb({c: channels[f"variance.{c}"] for c in "RGB"}) if "variance.R" in channels else None
+    )
+    return {
+        "rgb": rgb(channels),
+        "emitter_fraction": channels["emitter_fraction"],
+        "variance": variance,
+        "spp": spp,
+    }
+
+
+def emitter_mask(fraction):
+    """docs/job.md's rule: a pixel is marked when its reference emitter_fraction or that of one of
+    its 8 neighbours is above 0."""
+    seen = np.pad(fraction > 0, 1)
+    height, width = fraction.shape
+    return np.any(
+        [seen[dy : dy + height, dx : dx + width] for dy in range(3) for dx in range(3)], axis=0
+    )
+
+
+def errors(results, reference, mask):
+    """MSE (whole image and unmasked pixels) of each render against the reference, less the
+    reference's own variance where known; seed means, their standard errors, median seconds."""
+    variance = (
+        reference["variance"]
+        if reference["variance"] is not None
+        else np.zeros_like(reference["rgb"])
+    )
+    whole, masked = [], []
+    for _, image in results:
+        squared = (image - reference["rgb"]) ** 2 - variance
+        whole.append(squared.mean())
+        masked.append(squared[~mask].mean())
+    count = len(results)
+    return {
+        "mse": np.mean(whole),
+        "mse_se": np.std(whole, ddof=1) / math.sqrt(count) if count > 1 else math.nan,
+        "masked": np.mean(masked),
+        "masked_se": np.std(masked, ddof=1) / math.sqrt(count) if count > 1 else math.nan,
+        "seconds": statistics.median(s for s, _ in results),
+    }
+
+
+def label_with_spp(label, scene, spp):
+    """The label, with the sample count a Mitsuba sampler really took where it rounded `spp`
+    (orthogonal: the square of a prime; its time and error are of that count)."""
+    taken = scene.sensors()[0].sampler().sample_count() if scene is not None else spp
+    return label if taken == spp else f"{label} (took {taken} spp)"
+
+
+# ---------------------------------------------------------------- tables
+def print_table(headers, rows):
+    print("| " + " | ".join(headers) + " |")
+    print("| --- | " + " | ".join("---:" for _ in headers[1:]) + " |")
+    for row in rows:
+        print("| " + " | ".join(str(cell) for cell in row) + " |")
+
+
+def rate(paths_per_s):
+    return f"{paths_per_s / 1e6:.2f} M"
+
+
+def speed_rows(scene, threads, rates, base):
+    """One row per renderer: median and range of paths/s, and the base (mcrt) median over it."""
+    medians = {label: statistics.median(values) for label, values in rates.items()}
+    return [
+        [
+            scene,
+            threads,
+            label,
+            rate(medians[label]),
+            f"{rate(min(values))}–{rate(max(values))}",
+            "—" if label == base else f"{medians[base] / medians[label]:.2f}×",
+        ]
+        for label, values in rates.items()
+    ]
+
+
+def mean_check(scene, means, base, tolerance_se, tolerance_rel):
+    """Rows comparing every renderer's mean pixel with the base's, and whether all agree."""
+
+    def mean_and_se(values):
+        return statistics.mean(values), statistics.stdev(values) / math.sqrt(len(values))
+
+    base_mean, base_se = mean_and_se(means[base])
+    rows, agreed = [[scene, base, f"{base_mean:.5f}", f"{base_se:.1e}", "—", "—", "—"]], True
+    for label, values in means.items():
+        if label == base:
+            continue
+        mean, se = mean_and_se(values)
+        relative = mean / base_mean - 1
+        deviations = (mean - base_mean) / math.hypot(se, base_se)
+        # The relative limit binds only where the renders resolve it (4 s.e. below it).
+        resolved = tolerance_se * math.hypot(se, base_se) < tolerance_rel * base_mean
+        ok = abs(deviations) <= tolerance_se and (abs(relative) <= tolerance_rel or not resolved)
+        agreed &= ok
+        verdict = (
+            ("ok" if resolved else f"ok ({100 * tolerance_rel:g} % unresolved)")
+            if ok
+            else "**FAILED**"
+        )
+        rows.append(
+            [
+                scene,
+                label,
+                f"{mean:.5f}",
+                f"{se:.1e}",
+                f"{100 * relative:+.3f} %",
+                f"{deviations:+.1f}",
+                verdict,
+            ]
+        )
+    return rows, agreed
+
+
+def error_rows(spp, errors_by_label):
+    """Rows of MSE, seconds and efficiency, each efficiency also over Mitsuba's best at this spp."""
+
+    def efficiency(error, key):
+        return 1.0 / (error[key] * error["seconds"]) if error[key] > 0 else math.inf
+
+    mitsuba = [error for label, error in errors_by_label.items() if label.startswith("Mitsuba")]
+    best = {key: max(efficiency(error, key) for error in mitsuba) for key in ("mse", "masked")}
+    rows = []
+    for label, error in errors_by_label.items():
+        cells = [label, spp]
+        for key in ("mse", "masked"):
+            cells.append(f"{error[key]:.3e} ± {100 * error[key + '_se'] / error[key]:.0f} %")
+        cells.append(f"{error['seconds']:.3f}")
+        for key in ("mse", "masked"):
+            cells += [f"{efficiency(error, key):.4g}", f"{efficiency(error, key) / best[key]:.2f}×"]
+        rows.append(cells)
+    return rows
+
+
+def reference_noise_row(spp, reference, mask, errors_by_label):
+    if reference["variance"] is None:
+        return [spp, "unknown (no variance AOV)", "—", "—", "—"]
+    whole, masked = reference["variance"].mean(), reference["variance"][~mask].mean()
+    smallest = min(error["mse"] for error in errors_by_label.values())
+    smallest_masked = min(error["masked"] for error in errors_by_label.values())
+    return [
+        spp,
+        f"{whole:.2e}",
+        f"{100 * whole / smallest:.1f} %",
+        f"{masked:.2e}",
+        f"{100 * masked / smallest_masked:.1f} %",
+    ]
+
+
+def cpu_model():
+    for line in Path("/proc/cpuinfo").read_text().splitlines():
+        if line.startswith("model name"):
+            return line.split(":", 1)[1].strip()
+    return platform.processor() or "unknown CPU"
+
+
+def print_header(mcrt):
+    version = run_quietly([str(mcrt), "--version"]).stdout.strip()
+    load = ", ".join(f"{x:.2f}" for x in os.getloadavg())
+    print("## mcrt-render against Mitsuba 3\n")
+    print(f"- date: {datetime.datetime.now(datetime.UTC):%Y-%m-%d %H:%M UTC}")
+    print(
+        f"- machine: {cpu_model()}, {os.cpu_count()} logical CPUs "
+        f"({len(os.sched_getaffinity(0))} usable), "
+        f"{platform.system()} {platform.release()}; load average at start {load}"
+    )
+    print(f"- mcrt-render: {version} ({mcrt})")
+    print(
+        f"- Mitsuba {mi.__version__}, Dr.Jit {dr.__version__}, Python {platform.python_version()}; "
+        f"libLLVM {os.environ.get('DRJIT_LIBLLVM_PATH', '(system default)')}"
+    )
+    print(f"- command: `{shlex.join([sys.executable, *sys.argv])}`")
