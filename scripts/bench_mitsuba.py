@@ -12,16 +12,18 @@ Prints markdown tables to stdout, headed by the machine, the date, the versions 
    Mitsuba `mi.render` up to the evaluated image (`dr.eval` + `dr.sync_thread`), after
    `mi.load_dict`. 1-thread renders are pinned to the last CPU (both renderers), so a pool that
    also works on its calling thread cannot use a second core. The same renders check that both
-   renderers estimate the same image: the image means must agree within 4 standard errors and
-   0.5 %, else the script ends with exit 1 (after printing everything).
+   renderers estimate the same image: the image means must agree within 4 standard errors, and
+   within 0.5 % where the renders resolve that, else the script ends with exit 1 (after printing
+   everything). --scalar adds Mitsuba's scalar_rgb to these tables.
 2. **Error per second** on the Cornell box at 64 and 256 spp, at 2 threads: each renderer's
    images against one converged reference rendered by mcrt-render (independent sampler, so its
    per-pixel variance AOV is unbiased and is subtracted from every MSE). mcrt uses its
    Owen-scrambled Sobol sampler; Mitsuba every sampler of --mitsuba-samplers, all printed, its
-   best by each metric the yardstick. MSE over all pixels and channels, and over the pixels the
-   emitter mask leaves (docs/job.md: a pixel is marked when the reference's `emitter_fraction`
-   of it or of a neighbour is above 0), averaged over --seeds seeds; efficiency = 1 / (MSE × s),
-   s the median render time as in 1.
+   best by each metric the yardstick (orthogonal rounds spp up to the square of a prime: its row
+   says so, and its time and error are of what it took). MSE over all pixels and channels, and
+   over the pixels the emitter mask leaves (docs/job.md: a pixel is marked when the reference's
+   `emitter_fraction` of it or of a neighbour is above 0), averaged over --seeds seeds;
+   efficiency = 1 / (MSE × s), s the median render time as in 1.
 
 Mitsuba is a benchmark-only dependency, not in the project's venv. Install it into a venv of its
 own (Python 3.11), build mcrt-render as shipped (Release), and run from the repository root:
