@@ -7,8 +7,6 @@
 namespace mcrt {
 namespace {
 
-using SobolMatrices = std::array<std::array<uint32_t, kSobolIndexBits>, kSobolDimensions>;
-
 // Column k (0-based) of a matrix is the direction number v_{k+1} = m_{k+1} / 2^{k+1} as a
 // 32-bit fraction. The m_k beyond the initial ones follow Joe & Kuo's recurrence
 //   m_k = 2 a_1 m_{k-1} ^ 2^2 a_2 m_{k-2} ^ ... ^ 2^{s-1} a_{s-1} m_{k-s+1} ^ 2^s m_{k-s} ^ m_{k-s},
@@ -45,31 +43,9 @@ SobolMatrices reversed(SobolMatrices matrices) {
   return matrices;
 }
 
-const SobolMatrices& sobol_matrices() {
-  static const SobolMatrices matrices = build_sobol_matrices();
-  return matrices;
-}
-
-const SobolMatrices& sobol_matrices_reversed() {
-  static const SobolMatrices matrices = reversed(sobol_matrices());
-  return matrices;
-}
-
-uint32_t columns_times_index(const std::array<uint32_t, kSobolIndexBits>& columns, uint64_t index) {
-  uint32_t bits = 0;
-  // Branch-free: the index bits are random, so a branch per bit would mispredict half the time.
-  for (int k = 0; index != 0; index >>= 1, ++k) bits ^= columns[k] & (0u - static_cast<uint32_t>(index & 1u));
-  return bits;
-}
-
 }  // namespace
 
-uint32_t sobol_bits(uint64_t index, uint32_t dimension) {
-  return columns_times_index(sobol_matrices()[dimension], index);
-}
-
-uint32_t sobol_bits_reversed(uint64_t index, uint32_t dimension) {
-  return columns_times_index(sobol_matrices_reversed()[dimension], index);
-}
+const SobolMatrices kSobolMatrices = build_sobol_matrices();
+const SobolMatrices kSobolMatricesReversed = reversed(kSobolMatrices);
 
 }  // namespace mcrt
