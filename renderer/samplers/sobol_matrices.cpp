@@ -43,9 +43,17 @@ SobolMatrices reversed(SobolMatrices matrices) {
   return matrices;
 }
 
+SobolLowByteTable low_byte_points(const SobolMatrices& matrices) {
+  SobolLowByteTable table{};
+  for (uint32_t dimension = 0; dimension < kSobolDimensions; ++dimension)
+    for (uint32_t index = 0; index < 256; ++index) table[dimension][index] = columns_times_index(matrices[dimension], index);
+  return table;
+}
+
 }  // namespace
 
 const SobolMatrices kSobolMatrices = build_sobol_matrices();
 const SobolMatrices kSobolMatricesReversed = reversed(kSobolMatrices);
+const SobolLowByteTable kSobolLowByteReversed = low_byte_points(kSobolMatricesReversed);
 
 }  // namespace mcrt

@@ -23,11 +23,17 @@ using SobolMatrices = std::array<SobolColumns, kSobolDimensions>;
 extern const SobolMatrices kSobolMatrices;
 extern const SobolMatrices kSobolMatricesReversed;
 
-// The xor of columns[k] over the set bits k of `index`. Branch-free: the index bits are
-// random, so a branch per bit would mispredict half the time.
-inline uint32_t columns_times_index(const SobolColumns& columns, uint64_t index) {
+// Dimension d's bit-reversed point for each index below 256, by dimension: the Owen-scrambled
+// sampler's values at up to 256 spp in one look-up instead of up to 8 column steps (only the
+// entries of the indices a render uses are touched: 64 bytes per dimension at 16 spp).
+using SobolLowByteTable = std::array<std::array<uint32_t, 256>, kSobolDimensions>;
+extern const SobolLowByteTable kSobolLowByteReversed;
+
+// The xor of columns[first + k] over the set bits k of `index`. Branch-free: the index bits
+// are random, so a branch per bit would mispredict half the time.
+inline uint32_t columns_times_index(const SobolColumns& columns, uint64_t index, int first = 0) {
   uint32_t bits = 0;
-  for (int k = 0; index != 0; index >>= 1, ++k) bits ^= columns[k] & (0u - static_cast<uint32_t>(index & 1u));
+  for (int k = first; index != 0; index >>= 1, ++k) bits ^= columns[k] & (0u - static_cast<uint32_t>(index & 1u));
   return bits;
 }
 
@@ -40,7 +46,8 @@ inline uint32_t sobol_bits(uint64_t index, uint32_t dimension) {
 // reverse_bits(sobol_bits(index, dimension)), from bit-reversed columns: the form in which
 // scrambling works (owen_scrambling.h), so scrambled dimensions skip one reversal.
 inline uint32_t sobol_bits_reversed(uint64_t index, uint32_t dimension) {
-  return columns_times_index(kSobolMatricesReversed[dimension], index);
+  return kSobolLowByteReversed[dimension][index & 0xffu] ^
+         columns_times_index(kSobolMatricesReversed[dimension], index >> 8, 8);
 }
 
 }  // namespace mcrt
