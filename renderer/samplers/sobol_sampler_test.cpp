@@ -5,6 +5,7 @@
 #include <sstream>
 #include <string>
 
+#include "samplers/owen_scrambling.h"
 #include "samplers/sampler_test_util.h"
 #include "samplers/sobol_matrices.h"
 #include "samplers/sobol_sampler.h"
@@ -32,6 +33,19 @@ TEST(SobolSampler, UnscrambledMatchesScipyBitForBit) {
   EXPECT_EQ(index, 1024u);
   const SobolSampler sampler(SobolRandomization::none, 0);
   EXPECT_EQ(sampler.get_1d({5, 6, 3}, 1), 0.25);  // point 3 of dimension 1 is 1/4, as SciPy's
+}
+
+// The Owen-scrambled path's bit-reversed points (a table for the index's low byte, column
+// steps from bit 8 on) are the reversed points, below, across and far above 256.
+TEST(SobolSampler, ReversedPointsAreTheReversedPoints) {
+  for (uint32_t dimension = 0; dimension < kSobolDimensions; ++dimension) {
+    for (uint64_t index = 0; index < 1024; ++index)
+      ASSERT_EQ(sobol_bits_reversed(index, dimension), reverse_bits(sobol_bits(index, dimension)))
+          << "point " << index << " dim " << dimension;
+    for (uint64_t index : {0x1234'5678ull, 0xffff'ffff'ffff'ffffull, 0x8000'0000'0000'0100ull})
+      ASSERT_EQ(sobol_bits_reversed(index, dimension), reverse_bits(sobol_bits(index, dimension)))
+          << "point " << index << " dim " << dimension;
+  }
 }
 
 // For N = 2^m, m <= 12, the first N points of dimensions (0, 1) are a (0, m, 2)-net, and both
