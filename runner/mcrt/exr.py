@@ -13,7 +13,7 @@ ExrSource = str | os.PathLike[str] | bytes | bytearray
 
 def read_rgb(source: ExrSource) -> np.ndarray:
     """R, G, B of an EXR file (path or bytes) as float32 (height, width, 3)."""
-    stream = io.BytesIO(source) if isinstance(source, bytes | bytearray) else source
+    stream = io.BytesIO(source) if isinstance(source, bytes | bytearray) else str(source)
     with OpenEXR.File(stream, separate_channels=True) as image:
         channels = image.channels()
         missing = [name for name in "RGB" if name not in channels]

@@ -235,7 +235,10 @@ def _cell(members: list[SeedResult], metric: str, cost: Cost | None) -> Cell:
     time_s = cost.at(first.spp) if cost else render_s
     squared = statistics.fmean(r.metrics[metric] ** 2 for r in members) if metric in metrics \
         else math.nan
-    efficiency = 1.0 / (squared * time_s) if squared > 0 and time_s > 0 else math.inf
+    if not (squared >= 0 and time_s > 0):   # the metric was not measured, or no time
+        efficiency = math.nan
+    else:
+        efficiency = 1.0 / (squared * time_s) if squared > 0 else math.inf
     return Cell(first.algorithm, first.axes, first.spp, len(members), metrics, render_s,
                 efficiency, _bias(members), time_s)
 

@@ -125,7 +125,10 @@ def _save(figure: Figure, path: Path) -> Path:
 
 def plot_study(store: Store, m: Measurements, folder: Path) -> list[Path]:
     folder = Path(folder)
-    paths = [plot_convergence(m, folder / f"{m.study}-rmse-vs-spp.png"),
-             plot_rmse_vs_time(m, folder / f"{m.study}-rmse-vs-time.png"),
+    # A metric no result has (rmse_masked where every pixel sees an emitter) has no curve to
+    # draw, and matplotlib refuses log axes without data.
+    measured = any(m.metric in cell.metrics for cell in m.cells)
+    paths = [plot_convergence(m, folder / f"{m.study}-rmse-vs-spp.png") if measured else None,
+             plot_rmse_vs_time(m, folder / f"{m.study}-rmse-vs-time.png") if measured else None,
              plot_image_strip(store, m, folder / f"{m.study}-image-strip.png")]
     return [path for path in paths if path is not None]

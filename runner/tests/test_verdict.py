@@ -7,6 +7,8 @@ import numpy as np
 import pytest
 from mcrt.config import expectation_errors
 from mcrt.measurements import Bias, Cell, Estimate, Reference, SeedResult, aggregate
+from mcrt.plot import plot_study
+from mcrt.store import Store
 from mcrt.verdict import HOLDS, NOT, NOT_SETTLED, PART, evaluate, study_verdict, t_band
 
 
@@ -59,6 +61,19 @@ def test_compare_and_best_without_a_metric_use_the_studys():
     for metric, expected in (("rmse_masked", HOLDS), ("rmse", NOT)):
         measurements = aggregate("t", "", results, metric)
         assert [o.grade for o in evaluate(measurements, [compare, best])] == [expected, expected]
+
+
+def test_a_metric_no_result_has_is_named_and_leaves_efficiency_undefined(tmp_path):
+    # Every wall of a closed box emits: rmse_masked has no pixel, so no result has it. The
+    # slope check must say that, efficiency must not be "infinite", and the plots must skip.
+    results = [SeedResult("mc", {}, spp, 0, {"rmse": spp ** -0.5}, spp * 1e-3, math.nan, None)
+               for spp in (1, 4, 16)]
+    measurements = aggregate("t", "", results, "rmse_masked")
+    [outcome] = evaluate(measurements, [{"type": "slope", "algorithm": "mc",
+                                         "within": [-0.55, -0.45]}])
+    assert outcome.grade == NOT and "no result has rmse_masked" in outcome.detail
+    assert all(math.isnan(cell.efficiency) for cell in measurements.cells)
+    assert plot_study(Store(tmp_path / "mcrt.sqlite"), measurements, tmp_path) == []
 
 
 def test_equal_time_reads_fitted_lines_at_common_times():
