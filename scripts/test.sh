@@ -19,5 +19,5 @@ echo "== lint of the runner and the tests (ruff, rules in runner/pyproject.toml)
 echo "== type check of the runner (mypy --strict, files and settings in runner/pyproject.toml)"
 .venv/bin/mypy --config-file runner/pyproject.toml
 
-echo "== runner and end-to-end tests (pytest)"
-.venv/bin/pytest -q runner/tests tests
+echo "== runner and end-to-end tests (pytest, two workers: most tests wait on subprocesses)"
+.venv/bin/pytest -q -n 2 runner/tests tests
