@@ -281,7 +281,13 @@ def test_an_endless_query_stops_at_its_time_limit(database):
 
 def test_ctrl_c_stops_an_endless_query(database):
     process = database.start("query", ENDLESS_QUERY + "SELECT COUNT(*) FROM c")
-    time.sleep(2.0)   # started and inside the query (the default limit is 10 s)
+    # Inside the query once the database is open: a signal during Python's start-up, on a
+    # loaded machine seconds long, would test the interpreter, not the runner.
+    deadline = time.monotonic() + 60
+    while time.monotonic() < deadline and not any(
+            Path(f.path).name == "mcrt.sqlite" for f in psutil.Process(process.pid).open_files()):
+        time.sleep(0.05)
+    time.sleep(0.5)   # past opening, into the query (the default limit is 10 s)
     process.send_signal(signal.SIGINT)
     stopped = time.monotonic()
     _, stderr = process.communicate(timeout=10)
@@ -307,16 +313,12 @@ def test_renderers_die_with_a_killed_runner_and_its_temp_folder_is_cleaned(mcrt,
     runner = subprocess.Popen(mcrt.command("run", config, "--jobs", "2", "--quiet"),
                               env=environment, stdout=subprocess.DEVNULL,
                               stderr=subprocess.DEVNULL)
-    renderers = []
-    deadline = time.monotonic() + 60
-    while len(renderers) < 2 and time.monotonic() < deadline:
-        renderers = [child for child in psutil.Process(runner.pid).children(recursive=True)
-                     if child.name() == "mcrt-render"
-                     and child.cmdline()[1:2] == ["render"]]   # the chunks, not the checks
-        time.sleep(0.1)
+    try:
+        renderers = _reference_chunk_renderers(runner.pid, count=2, timeout_s=60)
+    finally:   # a failed wait must not leave the runner rendering a 2^20-spp reference
+        runner.kill()
+        runner.wait()
     assert len(renderers) == 2
-    runner.kill()
-    runner.wait()
     time.sleep(1.0)
     alive = [r for r in renderers if r.is_running() and r.status() != psutil.STATUS_ZOMBIE]
     assert not alive
@@ -325,6 +327,23 @@ def test_renderers_die_with_a_killed_runner_and_its_temp_folder_is_cleaned(mcrt,
     subprocess.run(mcrt.command("plan", config), env=environment, capture_output=True,
                    check=True, timeout=120)
     assert not list(temp.glob(f"mcrt-job-{runner.pid}-*"))
+
+
+def _reference_chunk_renderers(pid: int, count: int, timeout_s: float) -> list[psutil.Process]:
+    """The runner's `mcrt-render render` children once `count` run (the chunks, not the 1x1
+    checks, which may end, or be zombies, while they are looked at)."""
+    def chunk(child: psutil.Process) -> bool:
+        try:
+            return child.name() == "mcrt-render" and child.cmdline()[1:2] == ["render"]
+        except psutil.Error:
+            return False
+    renderers: list[psutil.Process] = []
+    deadline = time.monotonic() + timeout_s
+    while len(renderers) < count and time.monotonic() < deadline:
+        renderers = [child for child in psutil.Process(pid).children(recursive=True)
+                     if chunk(child)]
+        time.sleep(0.1)
+    return renderers
 
 
 # ---- 11, 12: absurd memory; long inputs quoted short -----------------------------------------
