@@ -93,7 +93,9 @@ TEST(DimensionMap, NoTwoUsesOfACameraSampleShareADimension) {
         }
         one_dimensional += uses[r].width == 1;
       }
-      EXPECT_EQ(uses.front().dimension, kPixelDimension);  // the film position comes first
+      // The film position comes first and takes dimensions 0-1, where every sampler is best
+      // stratified (a literal, not kPixelDimension: the map itself is what is checked).
+      EXPECT_EQ(uses.front().dimension, 0u);
       EXPECT_EQ(uses.front().width, 2u);
     }
     // The paths really went deep in every branch and rolled the roulette: the check was not vacuous.
