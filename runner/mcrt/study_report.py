@@ -29,14 +29,19 @@ from .verdict import HOLDS, NOT, NOT_SETTLED, PART, Outcome
 MARKS = {HOLDS: "✓", PART: "~", NOT: "✗", NOT_SETTLED: "?"}   # per expectation in the index
 
 
-def _git_commit() -> str:
+def _git_commit(outputs: Path) -> str:
+    """The checkout's commit, flagged when anything but the `outputs` folder (the results the
+    write-ups go to, which writing up study after study changes) differs from it."""
     def git(*args: str) -> str:
         return subprocess.run(["git", *args], capture_output=True, text=True,
                               check=False).stdout.strip()
 
     commit = git("rev-parse", "--short=12", "HEAD") or "unknown"
-    return commit + (" (with uncommitted changes)" if git("status", "--porcelain",
-                                                          "--untracked-files=no") else "")
+    top, outputs = git("rev-parse", "--show-toplevel"), outputs.resolve()
+    inside = bool(top) and outputs.is_relative_to(Path(top).resolve())
+    changed = git("status", "--porcelain", "--untracked-files=no", "--", ".",
+                  *([f":(exclude){outputs}"] if inside else []))
+    return commit + (" (with uncommitted changes)" if changed else "")
 
 
 def _machine() -> str:
@@ -96,7 +101,7 @@ def write_study_report(store: Store, study_name: str, folder: Path, renderer_ver
              "## Reproduce", "", "```", command, "```", "",
              f"Renderer `mcrt-render --version` {renderer_version}"
              + (f" (binary SHA-256 {file_checksum(renderer)[:16]})" if renderer else "")
-             + f", checkout at git commit {_git_commit()}, "
+             + f", checkout at git commit {_git_commit(folder.parent)}, "
              f"machine: {_machine()}.", "",
              "## Config", "", "```json", json.dumps(config, indent=2), "```", ""]
     path = folder / "report.md"

@@ -10,6 +10,7 @@ import sys
 
 import pytest
 from mcrt.paths import find_renderer
+from mcrt.study_report import _git_commit
 from study_configs import SCENES
 
 
@@ -151,3 +152,21 @@ def test_expectation_naming_an_unknown_algorithm_is_refused_before_running(tmp_p
     assert result.returncode == 2
     assert "expectations[0].algorithm: no algorithm 'integrator.nee=maybe'" in result.stderr
     assert "nothing was run" in result.stderr
+
+
+def test_the_commit_is_flagged_for_changed_inputs_not_for_its_own_write_ups(tmp_path,
+                                                                              monkeypatch):
+    def git(*args):
+        subprocess.run(["git", "-c", "user.name=t", "-c", "user.email=t@t", *args],
+                       cwd=tmp_path, check=True, capture_output=True)
+    (tmp_path / "results").mkdir()
+    for name in ("config.json", "results/report.md"):
+        (tmp_path / name).write_text("1")
+    git("init", "-q")
+    git("add", ".")
+    git("commit", "-qm", "first")
+    monkeypatch.chdir(tmp_path)
+    (tmp_path / "results" / "report.md").write_text("written up again")
+    assert not _git_commit(tmp_path / "results").endswith("(with uncommitted changes)")
+    (tmp_path / "config.json").write_text("edited")
+    assert _git_commit(tmp_path / "results").endswith("(with uncommitted changes)")
