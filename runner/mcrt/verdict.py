@@ -65,8 +65,9 @@ def _slope(measurements: Measurements, e: JsonObject) -> tuple[str, str, str]:
     fitted = measurements.slopes.get((e["algorithm"], metric))
     if fitted is None:
         if not any(metric in cell.metrics for cell in measurements.series(e["algorithm"])):
-            return NOT, (f"{e['algorithm']}: no result has {metric} (rmse_masked has no pixel "
-                         f"where every pixel of the reference sees an emitter), no slope"), "—"
+            # The one way a measured study lacks a metric: a mask that leaves no pixel.
+            why = " (every pixel of the reference sees an emitter)" if "masked" in metric else ""
+            return NOT, f"{e['algorithm']}: no result has {metric}{why}, no slope", "—"
         return NOT, f"{e['algorithm']}: fewer than two sample counts measured, no slope", "—"
     low, high = e["within"]
     error = fitted.standard_error if math.isfinite(fitted.standard_error) else 0.0
