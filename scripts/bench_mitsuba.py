@@ -15,15 +15,19 @@ Prints markdown tables to stdout, headed by the machine, the date, the versions 
    renderers estimate the same image: the image means must agree within 4 standard errors, and
    within 0.5 % where the renders resolve that, else the script ends with exit 1 (after printing
    everything). --scalar adds Mitsuba's scalar_rgb to these tables.
-2. **Error per second** on the Cornell box at 64 and 256 spp, at 2 threads: each renderer's
-   images against one converged reference rendered by mcrt-render (independent sampler, so its
-   per-pixel variance AOV is unbiased and is subtracted from every MSE). mcrt uses its
-   Owen-scrambled Sobol sampler; Mitsuba every sampler of --mitsuba-samplers, all printed, its
-   best by each metric the yardstick (orthogonal rounds spp up to the square of a prime: its row
-   says so, and its time and error are of what it took). MSE over all pixels and channels, and
-   over the pixels the emitter mask leaves (docs/job.md: a pixel is marked when the reference's
-   `emitter_fraction` of it or of a neighbour is above 0), averaged over --seeds seeds;
-   efficiency = 1 / (MSE × s), s the median render time as in 1.
+2. **Error per second** on each scene of --error-scenes (the Cornell box) at 64 and 256 spp, at
+   2 and 1 threads: each renderer's images against one converged reference per scene rendered by
+   mcrt-render (independent sampler, so its per-pixel variance AOV is unbiased and is subtracted
+   from every MSE). mcrt uses every sampler of --mcrt-samplers, Mitsuba every sampler of
+   --mitsuba-samplers, all printed, Mitsuba's best by each metric the yardstick (orthogonal
+   rounds spp up to the square of a prime: its row says so, and its time and error are of what
+   it took). MSE over all pixels and channels, and over the pixels the emitter mask leaves
+   (docs/job.md: a pixel is marked when the reference's `emitter_fraction` of it or of a
+   neighbour is above 0), averaged over --seeds seeds rendered at the first of
+   --error-threads; efficiency = 1 / (MSE × s), s the median render time as in 1. At each
+   further thread count the same renderers are timed again (--timing-repeats renders each,
+   alternating, after a warm-up) and the MSE is the first count's: an image does not depend on
+   the thread count (mcrt-render's is bit-identical), its time does.
 
 Mitsuba is a benchmark-only dependency, not in the project's venv. Install it into a venv of its
 own (Python 3.11), build mcrt-render as shipped (Release), and run from the repository root:
@@ -65,9 +69,21 @@ except ImportError as error:
     )
     sys.exit(2)
 
-MCRT_SAMPLER = {"type": "sobol", "randomize": "owen"}  # mcrt's best per sample (docs/samplers.md)
+# mcrt's candidates for best per sample (docs/samplers.md); "sobol" is Owen-scrambled by default.
+MCRT_SAMPLERS = ["sobol", "padded-sobol"]
 MITSUBA_SAMPLERS = ["independent", "stratified", "multijitter", "orthogonal", "ldsampler"]
 MEAN_TOLERANCE_SE, MEAN_TOLERANCE_REL = 4.0, 0.005
+ERROR_HEADERS = [
+    "renderer and sampler",
+    "spp",
+    "MSE",
+    "MSE masked",
+    "seconds",
+    "1/(MSE·s)",
+    "vs Mitsuba best",
+    "1/(MSE masked·s)",
+    "vs Mitsuba best",
+]
 
 
 def parse_args():
@@ -80,7 +96,14 @@ def parse_args():
         nargs="+",
         type=Path,
         default=[Path("configs/scenes/cornell-box.gltf"), Path("configs/scenes/heavy-1m.glb")],
-        help="scenes of the paths/s tables; the error table uses the first",
+        help="scenes of the paths/s tables",
+    )
+    parser.add_argument(
+        "--error-scenes",
+        nargs="+",
+        type=Path,
+        default=[Path("configs/scenes/cornell-box.gltf")],
+        help="scenes of the error tables (each needs a converged reference: minutes per scene)",
     )
     parser.add_argument("--resolution", type=int, default=256)
     parser.add_argument(
@@ -94,18 +117,32 @@ def parse_args():
         "--scalar", action="store_true", help="also time Mitsuba's scalar_rgb (slow)"
     )
     parser.add_argument("--error-spp", type=int, nargs="+", default=[64, 256])
-    parser.add_argument("--error-threads", type=int, default=2)
+    parser.add_argument(
+        "--error-threads",
+        type=int,
+        nargs="+",
+        default=[2, 1],
+        help="thread counts of the error tables; the first renders the seeds, the others re-time",
+    )
+    parser.add_argument(
+        "--timing-repeats",
+        type=int,
+        default=2,
+        help="renders per renderer that time the error tables' further thread counts",
+    )
+    parser.add_argument("--mcrt-samplers", nargs="+", default=MCRT_SAMPLERS)
     parser.add_argument(
         "--seeds", type=int, default=4, help="seeds the error table's MSE is averaged over"
     )
     parser.add_argument("--mitsuba-samplers", nargs="+", default=MITSUBA_SAMPLERS)
     parser.add_argument("--reference-spp", type=int, default=4096)
     parser.add_argument(
-        "--reference",
+        "--reference-dir",
         type=Path,
-        help="converged reference EXR: used if it exists (and, when "
-        "it has a .job.json beside it, was rendered as this run's would be), else rendered "
-        "there; default build/bench_mitsuba/cornell-RESpx-SPPspp.exr",
+        default=Path("build/bench_mitsuba"),
+        help="where the converged references are, SCENE-RESpx-SPPspp.exr: one is used if it "
+        "exists (and, when it has a .job.json beside it, was rendered as this run's would be), "
+        "else rendered there",
     )
     parser.add_argument("--only", choices=["speed", "error"], help="run only one of the two parts")
     parser.add_argument(
@@ -117,11 +154,7 @@ def parse_args():
     args = parser.parse_args()
     if args.quick:
         args.resolution, args.spp, args.repeats, args.error_spp = 64, 8, 2, [4, 16]
-        args.seeds, args.reference_spp = 2, 256
-    if args.reference is None:
-        args.reference = Path(
-            f"build/bench_mitsuba/cornell-{args.resolution}px-{args.reference_spp}spp.exr"
-        )
+        args.seeds, args.reference_spp, args.timing_repeats = 2, 256, 1
     return args
 
 
@@ -232,22 +265,31 @@ def speed_part(args, variants):
 
 # ---------------------------------------------------------------- 2. error per second
 def error_part(args, variant):
-    scene_path = args.scenes[0]
+    for scene_path in args.error_scenes:
+        error_tables(args, variant, scene_path)
+
+
+def error_tables(args, variant, scene_path):
+    """The error-per-second table of one scene at each of --error-threads, and its noise table."""
     reference = runs.reference_image(args, scene_path)
     mask = runs.emitter_mask(reference["emitter_fraction"])
+    first_threads, *other_threads = args.error_threads
     print(
-        f"\n### Error per second ({scene_path.name}, {args.resolution}², {args.error_threads} "
-        f"threads, MSE averaged over {args.seeds} seeds, seconds = median render time; reference: "
-        f"mcrt-render {reference['spp']} spp independent, its variance subtracted; masked: the "
-        f"{int((~mask).sum())} of "
-        f"{mask.size} pixels the emitter mask leaves)\n"
+        f"\n### Error per second ({scene_path.name}, {args.resolution}², MSE averaged over "
+        f"{args.seeds} seeds rendered at {first_threads} threads, seconds = median render time; "
+        f"reference: mcrt-render {reference['spp']} spp independent, its variance subtracted; "
+        f"masked: the {int((~mask).sum())} of {mask.size} pixels the emitter mask leaves)"
     )
     primitives, camera = read_scene(scene_path)
     mi.set_variant(variant)
-    rows, noise_rows = [], []
+    rows = {threads: [] for threads in args.error_threads}
+    noise_rows = []
     for spp in args.error_spp:
-        renderers = [mcrt_renderer(args, scene_path, MCRT_SAMPLER, "mcrt-render sobol owen")]
-        scenes = []
+        renderers = [
+            mcrt_renderer(args, scene_path, {"type": sampler}, f"mcrt-render {sampler}")
+            for sampler in args.mcrt_samplers
+        ]
+        scenes = [None] * len(renderers)
         for sampler in args.mitsuba_samplers:
             scene = make_scene(
                 primitives,
@@ -259,27 +301,32 @@ def error_part(args, variant):
             )
             scenes.append(scene)
             renderers.append(mitsuba_renderer(variant, scene, f"Mitsuba {variant} {sampler}"))
-        samples = runs.alternate(renderers, spp, args.error_threads, args.seeds)
+        shown = [
+            runs.label_with_spp(label, scene, spp)
+            for (label, _), scene in zip(renderers, scenes, strict=True)
+        ]
+        samples = runs.alternate(renderers, spp, first_threads, args.seeds)
         errors = {
-            runs.label_with_spp(label, scene, spp): runs.errors(results, reference, mask)
-            for (label, results), scene in zip(samples.items(), [None, *scenes], strict=True)
+            name: runs.errors(samples[label], reference, mask)
+            for name, (label, _) in zip(shown, renderers, strict=True)
         }
-        rows += runs.error_rows(spp, errors)
+        rows[first_threads] += runs.error_rows(spp, errors)
         noise_rows.append(runs.reference_noise_row(spp, reference, mask, errors))
-    runs.print_table(
-        [
-            "renderer and sampler",
-            "spp",
-            "MSE",
-            "MSE masked",
-            "seconds",
-            "1/(MSE·s)",
-            "vs Mitsuba best",
-            "1/(MSE masked·s)",
-            "vs Mitsuba best",
-        ],
-        rows,
-    )
+        for threads in other_threads:
+            timings = runs.alternate(renderers, spp, threads, args.timing_repeats)
+            retimed = {
+                name: {**errors[name], "seconds": runs.median_seconds(timings[label])}
+                for name, (label, _) in zip(shown, renderers, strict=True)
+            }
+            rows[threads] += runs.error_rows(spp, retimed)
+    for threads, thread_rows in rows.items():
+        retimed_note = (
+            ""
+            if threads == first_threads
+            else f"; MSE as at {first_threads}, seconds the median of {args.timing_repeats} renders"
+        )
+        print(f"\n{threads} thread(s){retimed_note}:\n")
+        runs.print_table(ERROR_HEADERS, thread_rows)
     print(
         "\nThe reference's own noise (its variance AOV, mean over pixels), subtracted above; "
         "shown against the smallest MSE at each spp:\n"

@@ -120,8 +120,9 @@ def pinned_if_single(threads):
 
 # ---------------------------------------------------------------- the reference and the errors
 def reference_image(args, scene_path):
-    """The reference's channels, rendered by mcrt-render into args.reference unless a matching
-    one is there; 'spp' is the sample count as a label."""
+    """The scene's reference channels, rendered by mcrt-render into args.reference_dir unless a
+    matching one is there; 'spp' is the sample count as a label."""
+    path = args.reference_dir / f"{scene_path.stem}-{args.resolution}px-{args.reference_spp}spp.exr"
     job = {
         "scene": str(scene_path),
         "resolution": [args.resolution] * 2,
@@ -130,32 +131,32 @@ def reference_image(args, scene_path):
         "sampler": {"type": "independent"},
         "integrator": MCRT_INTEGRATOR,
     }
-    sidecar = Path(f"{args.reference}.job.json")
-    if args.reference.exists() and (not sidecar.exists() or json.loads(sidecar.read_text()) == job):
+    sidecar = Path(f"{path}.job.json")
+    if path.exists() and (not sidecar.exists() or json.loads(sidecar.read_text()) == job):
         print(
-            f"reference: {args.reference} (cached"
+            f"reference: {path} (cached"
             f"{'' if sidecar.exists() else ', how it was rendered unknown'})",
             file=sys.stderr,
         )
         spp = job["spp"] if sidecar.exists() else "?"
     else:
-        args.reference.parent.mkdir(parents=True, exist_ok=True)
-        print(f"reference: rendering {args.reference} ({args.reference_spp} spp)", file=sys.stderr)
+        path.parent.mkdir(parents=True, exist_ok=True)
+        print(f"reference: rendering {path} ({args.reference_spp} spp)", file=sys.stderr)
         line = mcrt_run(
             args.mcrt,
             {
                 **job,
-                "threads": args.error_threads,
-                "output": {"exr": str(args.reference), "aovs": True},
+                "threads": max(args.error_threads),
+                "output": {"exr": str(path), "aovs": True},
             },
         )
         print(f"reference: {line['timings']['total_s']:.1f} s", file=sys.stderr)
         sidecar.write_text(json.dumps(job, indent=1) + "\n")
         spp = job["spp"]
-    channels = read_exr(args.reference)
+    channels = read_exr(path)
     if "emitter_fraction" not in channels or channels["R"].shape != (args.resolution,) * 2:
         raise SystemExit(
-            f"bench_mitsuba: --reference {args.reference} is not a {args.resolution}² EXR of "
+            f"bench_mitsuba: the reference {path} is not a {args.resolution}² EXR of "
             "mcrt-render >= 0.3.0 (it needs the emitter_fraction channel)"
         )
     variance = (
@@ -198,8 +199,12 @@ def errors(results, reference, mask):
         "mse_se": np.std(whole, ddof=1) / math.sqrt(count) if count > 1 else math.nan,
         "masked": np.mean(masked),
         "masked_se": np.std(masked, ddof=1) / math.sqrt(count) if count > 1 else math.nan,
-        "seconds": statistics.median(s for s, _ in results),
+        "seconds": median_seconds(results),
     }
+
+
+def median_seconds(results):
+    return statistics.median(s for s, _ in results)
 
 
 def label_with_spp(label, scene, spp):
