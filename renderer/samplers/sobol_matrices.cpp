@@ -50,10 +50,18 @@ SobolLowByteTable low_byte_points(const SobolMatrices& matrices) {
   return table;
 }
 
+SobolByteTables byte_points(const SobolColumns& columns) {
+  SobolByteTables tables{};
+  for (int byte = 0; byte < 8; ++byte)
+    for (uint32_t value = 0; value < 256; ++value) tables[byte][value] = columns_times_index(columns, value, 8 * byte);
+  return tables;
+}
+
 }  // namespace
 
 const SobolMatrices kSobolMatrices = build_sobol_matrices();
 const SobolMatrices kSobolMatricesReversed = reversed(kSobolMatrices);
 const SobolLowByteTable kSobolLowByteReversed = low_byte_points(kSobolMatricesReversed);
+const SobolByteTables kSobolDimension1ByteReversed = byte_points(kSobolMatricesReversed[1]);
 
 }  // namespace mcrt

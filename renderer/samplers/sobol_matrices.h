@@ -29,6 +29,11 @@ extern const SobolMatrices kSobolMatricesReversed;
 using SobolLowByteTable = std::array<std::array<uint32_t, 256>, kSobolDimensions>;
 extern const SobolLowByteTable kSobolLowByteReversed;
 
+// Sobol dimension 1's bit-reversed point for each byte value at each of the 8 byte positions of
+// an index: the matrix is linear over GF(2), so a point is the xor of its index's bytes' points.
+using SobolByteTables = std::array<std::array<uint32_t, 256>, 8>;
+extern const SobolByteTables kSobolDimension1ByteReversed;
+
 // The xor of columns[first + k] over the set bits k of `index`. Branch-free: the index bits
 // are random, so a branch per bit would mispredict half the time.
 inline uint32_t columns_times_index(const SobolColumns& columns, uint64_t index, int first = 0) {
@@ -48,6 +53,14 @@ inline uint32_t sobol_bits(uint64_t index, uint32_t dimension) {
 inline uint32_t sobol_bits_reversed(uint64_t index, uint32_t dimension) {
   return kSobolLowByteReversed[dimension][index & 0xffu] ^
          columns_times_index(kSobolMatricesReversed[dimension], index >> 8, 8);
+}
+
+// sobol_bits_reversed(index, 1) by one look-up per byte instead of one column step per bit, for
+// indices whose high bits are set (ZSobol's global indices, padded-sobol's shuffled ones).
+inline uint32_t sobol_dimension1_reversed(uint64_t index) {
+  uint32_t bits = 0;
+  for (int byte = 0; index != 0; index >>= 8, ++byte) bits ^= kSobolDimension1ByteReversed[byte][index & 0xffu];
+  return bits;
 }
 
 }  // namespace mcrt

@@ -39,25 +39,6 @@ constexpr std::array<uint8_t, 24> all_permutations_of_four() {
 }
 constexpr std::array<uint8_t, 24> kPermutationsOfFour = all_permutations_of_four();
 
-// Sobol dimension 1 of a 64-bit index by 8 lookups instead of 64 column steps: the matrix is
-// linear over GF(2), so the point of an index is the xor of the points of its bytes.
-using ByteTables = std::array<std::array<uint32_t, 256>, 8>;
-
-ByteTables sobol_dimension1_byte_tables() {
-  ByteTables tables{};
-  for (int byte = 0; byte < 8; ++byte)
-    for (uint32_t value = 0; value < 256; ++value)
-      tables[byte][value] = sobol_bits(static_cast<uint64_t>(value) << (8 * byte), 1);
-  return tables;
-}
-
-uint32_t sobol_dimension1(uint64_t index) {
-  static const ByteTables tables = sobol_dimension1_byte_tables();
-  uint32_t bits = 0;
-  for (int byte = 0; index != 0; index >>= 8, ++byte) bits ^= tables[byte][index & 0xffu];
-  return bits;
-}
-
 }  // namespace
 
 ZSobolSampler::ZSobolSampler(uint32_t samples_per_pixel, uint64_t seed)
@@ -100,7 +81,7 @@ glm::dvec2 ZSobolSampler::get_2d(const PixelSample& s, uint32_t dimension) const
   const uint64_t seeds = derived_key(key, 0);
   // Sobol dimension 0 is the bit-reversed index, so its scramble starts from the index itself.
   return {fraction_from_bits(owen_scramble_reversed(static_cast<uint32_t>(index), static_cast<uint32_t>(seeds))),
-          fraction_from_bits(owen_scramble(sobol_dimension1(index), static_cast<uint32_t>(seeds >> 32)))};
+          fraction_from_bits(owen_scramble_reversed(sobol_dimension1_reversed(index), static_cast<uint32_t>(seeds >> 32)))};
 }
 
 }  // namespace mcrt
