@@ -216,7 +216,8 @@ int sampler_bench_command(const std::vector<std::string>& args) {
         {{"type", "sobol"}, {"randomize", "none"}},
         {{"type", "sobol"}, {"randomize", "xor-shift"}},
         {{"type", "sobol"}, {"randomize", "owen"}},
-        {{"type", "zsobol"}}};
+        {{"type", "zsobol"}},
+        {{"type", "padded-sobol"}}};
     // A 128 x 128 image, spp samples each, the 2D requests a path of a few bounces makes
     // (dimensions 0, 2, ..., 10): about 2M get_2d calls per sampler at 16 spp.
     constexpr uint32_t kSide = 128, kDimensionPairs = 6;

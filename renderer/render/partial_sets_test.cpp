@@ -73,7 +73,7 @@ TEST(PartialSampleSets, EverySamplerIsUnbiasedOnPartialSetsOrRefusedForAdaptive)
         R"({"type": "halton", "randomize": "permute-digits"})", R"({"type": "halton", "randomize": "owen"})",
         R"({"type": "hammersley", "randomize": "permute-digits"})", R"({"type": "hammersley", "randomize": "owen"})",
         R"({"type": "sobol", "randomize": "xor-shift"})", R"({"type": "sobol", "randomize": "owen"})",
-        R"({"type": "zsobol"})"}) {
+        R"({"type": "zsobol"})", R"({"type": "padded-sobol"})"}) {
     const nlohmann::json sampler_spec = nlohmann::json::parse(spec);
     const std::string bias = partial_set_bias(*make_sampler(sampler_spec, "sampler", kSetSize, 9));
     bool accepts_adaptive = true;

@@ -10,6 +10,7 @@ add_library(mcrt_samplers STATIC
   sobol_matrices.cpp
   sobol_sampler.cpp
   zsobol_sampler.cpp
+  padded_sobol_sampler.cpp
   discrepancy.cpp
   integrands.cpp)
 target_link_libraries(mcrt_samplers PUBLIC mcrt_util)
@@ -23,6 +24,7 @@ mcrt_add_test(samplers_test
   halton_sampler_test.cpp
   sobol_sampler_test.cpp
   zsobol_sampler_test.cpp
+  padded_sobol_sampler_test.cpp
   discrepancy_test.cpp
   unbiasedness_test.cpp)
 target_link_libraries(samplers_test PRIVATE mcrt_samplers)

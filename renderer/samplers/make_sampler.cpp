@@ -7,6 +7,7 @@
 //   {"type": "hammersley", "randomize": "none" | "permute-digits" | "owen"}   default "owen"
 //   {"type": "sobol",      "randomize": "none" | "xor-shift" | "owen"}        default "owen"
 //   {"type": "zsobol"}
+//   {"type": "padded-sobol"}
 //
 // Each sampler's header documents what it does with the options; docs/samplers.md is the
 // user's summary.
@@ -18,6 +19,7 @@
 #include "samplers/halton_sampler.h"
 #include "samplers/independent_sampler.h"
 #include "samplers/latin_hypercube_sampler.h"
+#include "samplers/padded_sobol_sampler.h"
 #include "samplers/sampler.h"
 #include "samplers/sobol_sampler.h"
 #include "samplers/stratified_sampler.h"
@@ -32,13 +34,14 @@ namespace {
 template <typename Value>
 using Choices = std::vector<std::pair<std::string, Value>>;
 
-enum class SamplerType { independent, stratified, latin_hypercube, halton, hammersley, sobol, zsobol };
+enum class SamplerType { independent, stratified, latin_hypercube, halton, hammersley, sobol, zsobol,
+                         padded_sobol };
 
 const Choices<SamplerType> kSamplerTypes = {
     {"independent", SamplerType::independent}, {"stratified", SamplerType::stratified},
     {"latin-hypercube", SamplerType::latin_hypercube}, {"halton", SamplerType::halton},
     {"hammersley", SamplerType::hammersley}, {"sobol", SamplerType::sobol},
-    {"zsobol", SamplerType::zsobol}};
+    {"zsobol", SamplerType::zsobol}, {"padded-sobol", SamplerType::padded_sobol}};
 
 const Choices<DigitRandomization> kDigitRandomizations = {
     {"none", DigitRandomization::none},
@@ -107,6 +110,8 @@ std::unique_ptr<Sampler> make_sampler(const nlohmann::json& spec, const std::str
       return std::make_unique<SobolSampler>(value_of(kSobolRandomizations, randomize), seed);
     case SamplerType::zsobol:
       return std::make_unique<ZSobolSampler>(samples_per_pixel, seed);
+    case SamplerType::padded_sobol:
+      return std::make_unique<PaddedSobolSampler>(seed);
   }
   return nullptr;  // unreachable: every type is handled above
 }

@@ -24,7 +24,8 @@ TEST(MakeSampler, AcceptsEveryTypeAndRandomization) {
         R"({"type": "latin-hypercube"})", R"({"type": "halton", "randomize": "none"})",
         R"({"type": "halton", "randomize": "permute-digits"})",
         R"({"type": "hammersley", "randomize": "owen"})", R"({"type": "sobol"})",
-        R"({"type": "sobol", "randomize": "xor-shift"})", R"({"type": "zsobol"})"}) {
+        R"({"type": "sobol", "randomize": "xor-shift"})", R"({"type": "zsobol"})",
+        R"({"type": "padded-sobol"})"}) {
     EXPECT_EQ(rejected_key(spec), "") << spec;
   }
 }

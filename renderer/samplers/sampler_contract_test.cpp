@@ -18,7 +18,7 @@ const char* const kAllSpecs[] = {
     R"({"type": "hammersley", "randomize": "permute-digits"})",
     R"({"type": "hammersley", "randomize": "owen"})", R"({"type": "sobol", "randomize": "none"})",
     R"({"type": "sobol", "randomize": "xor-shift"})", R"({"type": "sobol", "randomize": "owen"})",
-    R"({"type": "zsobol"})"};
+    R"({"type": "zsobol"})", R"({"type": "padded-sobol"})"};
 
 bool is_deterministic(const std::string& spec) { return spec.find("\"none\"") != std::string::npos; }
 

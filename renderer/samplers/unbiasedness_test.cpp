@@ -17,7 +17,8 @@ TEST(Unbiasedness, RandomizedSamplersMeanWithinFourSigma) {
         R"({"type": "hammersley", "randomize": "permute-digits"})",
         R"({"type": "hammersley", "randomize": "owen"})",
         R"({"type": "sobol", "randomize": "xor-shift"})",
-        R"({"type": "sobol", "randomize": "owen"})", R"({"type": "zsobol"})"}) {
+        R"({"type": "sobol", "randomize": "owen"})", R"({"type": "zsobol"})",
+        R"({"type": "padded-sobol"})"}) {
     for (const char* name : {"disk", "triangle", "ball4", "ball6", "cosines6"}) {
       const Integrand& integrand = *find_integrand(name);
       // 64 points per trial: coarse enough that the randomization, not the points, matters.
