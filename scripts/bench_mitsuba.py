@@ -210,7 +210,7 @@ def mcrt_renderer(args, scene_path, sampler, label="mcrt-render"):
 def speed_part(args, variants):
     """Paths/s rows and the mean check's rows for every scene; returns whether the check passed."""
     speed_rows, mean_rows, agreed = [], [], True
-    for scene_path in args.scenes:
+    for scene_index, scene_path in enumerate(args.scenes):
         primitives, camera = read_scene(scene_path)
         renderers = [mcrt_renderer(args, scene_path, {"type": "independent"})]
         for variant in variants:
@@ -231,8 +231,11 @@ def speed_part(args, variants):
             )
             renderers.append(mitsuba_renderer(variant, scene))
         means = {label: [] for label, _ in renderers}
-        for threads in args.threads:
-            samples = runs.alternate(renderers, args.spp, threads, args.repeats)
+        for thread_index, threads in enumerate(args.threads):
+            # Fresh seeds for every scene and thread count: the same seed gives the same image at
+            # any thread count, and the mean check below counts every render as independent.
+            first_seed = 1 + (scene_index * len(args.threads) + thread_index) * args.repeats
+            samples = runs.alternate(renderers, args.spp, threads, args.repeats, first_seed)
             paths = args.resolution**2 * args.spp
             rates = {label: [paths / s for s, _ in results] for label, results in samples.items()}
             for label, results in samples.items():

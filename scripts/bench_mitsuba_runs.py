@@ -89,13 +89,15 @@ def mitsuba_render(scene, spp, seed):
     return seconds, np.array(image, dtype=np.float64)[..., :3]
 
 
-def alternate(renderers, spp, threads, repeats):
-    """{label: [(seconds, image)] for seeds 1..repeats}: one untimed warm-up render each (seed 0),
-    then the renderers in turn, A B C A B C ..., so load drifting over the run hits all alike."""
+def alternate(renderers, spp, threads, repeats, first_seed=1):
+    """{label: [(seconds, image)] for seeds first_seed, first_seed + 1, ... (repeats of them)}: one
+    untimed warm-up render each (seed 0), then the renderers in turn, A B C A B C ..., so load
+    drifting over the run hits all alike. Both renderers' images depend on the seed alone, not on
+    the thread count: renders meant as independent samples of the image need seeds of their own."""
     for _, render in renderers:
         render(spp, 0, threads)
     samples = {label: [] for label, _ in renderers}
-    for seed in range(1, repeats + 1):
+    for seed in range(first_seed, first_seed + repeats):
         for label, render in renderers:
             samples[label].append(render(spp, seed, threads))
     return samples
