@@ -35,7 +35,7 @@ own (Python 3.11), build mcrt-render as shipped (Release), and run from the repo
     python3 -m venv /tmp/mitsuba-venv && /tmp/mitsuba-venv/bin/pip install mitsuba numpy
     cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE=Release
     cmake --build build --target mcrt-render
-    /tmp/mitsuba-venv/bin/python scripts/bench_mitsuba.py            # ~15 min on 2 idle cores
+    /tmp/mitsuba-venv/bin/python scripts/bench_mitsuba.py            # ~30 min on 2 idle cores
     /tmp/mitsuba-venv/bin/python scripts/bench_mitsuba.py --quick    # a minute: checks the script
 
 The reference is cached at --reference (rendered there when missing; a sidecar .job.json says
