@@ -2,8 +2,7 @@
 
 #include "samplers/owen_scrambling.h"
 #include "samplers/sample_keys.h"
-#include "samplers/sobol_matrices.h"
-#include "samplers/unit_interval.h"
+#include "samplers/scrambled_sobol_pair.h"
 
 namespace mcrt {
 namespace {
@@ -34,11 +33,7 @@ double PaddedSobolSampler::get_1d(const PixelSample& s, uint32_t dimension) cons
 
 glm::dvec2 PaddedSobolSampler::get_2d(const PixelSample& s, uint32_t dimension) const {
   const uint64_t key = pair_key(seed_key_, s, dimension);
-  const uint32_t index = shuffle(s.index, key);
-  const uint64_t seeds = derived_key(key, 0);
-  // Sobol dimension 0 is the bit-reversed index, so its scramble starts from the index itself.
-  return {fraction_from_bits(owen_scramble_reversed(index, static_cast<uint32_t>(seeds))),
-          fraction_from_bits(owen_scramble_reversed(sobol_dimension1_reversed(index), static_cast<uint32_t>(seeds >> 32)))};
+  return owen_scrambled_sobol_pair(shuffle(s.index, key), derived_key(key, 0));
 }
 
 }  // namespace mcrt

@@ -3,10 +3,8 @@
 #include <array>
 #include <bit>
 
-#include "samplers/owen_scrambling.h"
-#include "samplers/sobol_matrices.h"
-#include "samplers/unit_interval.h"
 #include "samplers/sample_keys.h"
+#include "samplers/scrambled_sobol_pair.h"
 #include "util/hash.h"
 
 namespace mcrt {
@@ -78,10 +76,7 @@ glm::dvec2 ZSobolSampler::get_2d(const PixelSample& s, uint32_t dimension) const
   const uint64_t key = digit_key(dimension, s.index >> log2_count_);
   const uint64_t index = permuted_index(s, key);
   // The scrambling is the same for every pixel: the pixel is already in the index.
-  const uint64_t seeds = derived_key(key, 0);
-  // Sobol dimension 0 is the bit-reversed index, so its scramble starts from the index itself.
-  return {fraction_from_bits(owen_scramble_reversed(static_cast<uint32_t>(index), static_cast<uint32_t>(seeds))),
-          fraction_from_bits(owen_scramble_reversed(sobol_dimension1_reversed(index), static_cast<uint32_t>(seeds >> 32)))};
+  return owen_scrambled_sobol_pair(index, derived_key(key, 0));
 }
 
 }  // namespace mcrt
