@@ -12,10 +12,8 @@ DEFAULT_RESOLUTION = (256, 256)   # docs/job.md
 
 
 def film_bytes(job: JsonObject) -> int:
-    width: int
-    height: int
     width, height = job.get("resolution", DEFAULT_RESOLUTION)
-    return width * height * FILM_BYTES_PER_PIXEL
+    return int(width) * int(height) * FILM_BYTES_PER_PIXEL
 
 
 def memory_warnings(jobs: list[JsonObject], workers: int) -> list[str]:

@@ -107,10 +107,8 @@ def _pixels_of(job: JsonObject) -> int:
     """Pixels of a render; an integration job's trials play that part (count x trials points)."""
     if "integrand" in job:
         return int(job["trials"])
-    width: int
-    height: int
     width, height = job.get("resolution", [256, 256])   # docs/job.md default
-    return width * height
+    return int(width) * int(height)
 
 
 @contextlib.contextmanager
