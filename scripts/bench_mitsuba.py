@@ -38,12 +38,12 @@ own (Python 3.11), build mcrt-render as shipped (Release), and run from the repo
     /tmp/mitsuba-venv/bin/python scripts/bench_mitsuba.py            # ~30 min on 2 idle cores
     /tmp/mitsuba-venv/bin/python scripts/bench_mitsuba.py --quick    # a minute: checks the script
 
-The reference is cached at --reference (rendered there when missing; a sidecar .job.json says
-how, and a cached file rendered differently is rendered again). The llvm variant JIT-compiles
-through the system's libLLVM, found at run time. Dr.Jit 1.5 emits `llvm.minimum`, which the x86
-backend of LLVM 14 and 15 (Debian 12's default) cannot select ("LLVM ERROR: Cannot select ...
-fminimum"); the script probes for that in a subprocess and stops with a message. Point Dr.Jit at
-LLVM 19 without installing anything system-wide:
+Each scene's reference is cached in --reference-dir (rendered there when missing; a sidecar
+.job.json says how, and a cached file rendered differently is rendered again). The llvm variant
+JIT-compiles through the system's libLLVM, found at run time. Dr.Jit 1.5 emits `llvm.minimum`,
+which the x86 backend of LLVM 14 and 15 (Debian 12's default) cannot select ("LLVM ERROR: Cannot
+select ... fminimum"); the script probes for that in a subprocess and stops with a message. Point
+Dr.Jit at LLVM 19 without installing anything system-wide:
 
     apt-get download libllvm19 && dpkg -x libllvm19_*.deb /tmp/llvm19
     export DRJIT_LIBLLVM_PATH=/tmp/llvm19/usr/lib/x86_64-linux-gnu/libLLVM.so.19.1
