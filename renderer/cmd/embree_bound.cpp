@@ -72,7 +72,7 @@ double rays_per_second(const std::vector<Item>& pristine, unsigned threads, doub
 
 double bound_paths_per_second(const KindRates& rates, const RayMix& mix, size_t camera_paths) {
   const double seconds = mix.camera / rates.camera_x16 + mix.bounce / rates.bounce_best() +
-                         mix.shadow / rates.shadow_x16;
+                         mix.shadow / rates.shadow_best();
   return camera_paths / seconds;
 }
 
@@ -85,7 +85,11 @@ EmbreeBound::EmbreeBound(RTCScene scene, const std::vector<RecordedRay>& rays) :
         append_lane(bounce_packets_, mix_.bounce, ray, kInfinity);
         bounce_rays_.push_back(make_ray_hit(ray.origin, ray.direction));
         break;
-      case RayKind::shadow: append_lane(shadow_packets_, mix_.shadow, ray, 1.0f); break;
+      case RayKind::shadow:
+        append_lane(shadow_packets_, mix_.shadow, ray, 1.0f);
+        shadow_rays_.push_back(make_ray_hit(ray.origin, ray.direction).ray);
+        shadow_rays_.back().tfar = 1.0f;
+        break;
     }
   }
 }
@@ -119,15 +123,18 @@ KindRates EmbreeBound::measure(unsigned threads, double min_seconds) const {
   rates.shadow_x16 = rays_per_second(shadow_packets_, threads, min_seconds,
                                      packet_trace(mix_.shadow, rtcOccluded16, RTC_INTERSECT_CONTEXT_FLAG_INCOHERENT),
                                      packet_rays(mix_.shadow));
-  rates.bounce_x1 = rays_per_second(
-      bounce_rays_, threads, min_seconds,
-      [&](RTCRayHit* work, size_t first, size_t last) {
-        RTCIntersectContext context;
-        rtcInitIntersectContext(&context);
-        context.flags = RTC_INTERSECT_CONTEXT_FLAG_INCOHERENT;
-        for (size_t i = 0; i < last - first; ++i) rtcIntersect1(scene_, &context, &work[i]);
-      },
-      [](size_t first, size_t last) { return last - first; });
+  // Single-ray queries, incoherent: one call per ray.
+  auto single_trace = [&](auto query) {
+    return [=, this](auto* work, size_t first, size_t last) {
+      RTCIntersectContext context;
+      rtcInitIntersectContext(&context);
+      context.flags = RTC_INTERSECT_CONTEXT_FLAG_INCOHERENT;
+      for (size_t i = 0; i < last - first; ++i) query(scene_, &context, &work[i]);
+    };
+  };
+  auto single_rays = [](size_t first, size_t last) { return last - first; };
+  rates.bounce_x1 = rays_per_second(bounce_rays_, threads, min_seconds, single_trace(rtcIntersect1), single_rays);
+  rates.shadow_x1 = rays_per_second(shadow_rays_, threads, min_seconds, single_trace(rtcOccluded1), single_rays);
   return rates;
 }
 

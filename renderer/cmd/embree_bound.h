@@ -16,8 +16,10 @@ struct KindRates {
   double camera_x16 = 0.0;  // rtcIntersect16, coherent
   double bounce_x1 = 0.0;   // rtcIntersect1
   double bounce_x16 = 0.0;  // rtcIntersect16, incoherent
+  double shadow_x1 = 0.0;   // rtcOccluded1
   double shadow_x16 = 0.0;  // rtcOccluded16
   double bounce_best() const { return bounce_x1 > bounce_x16 ? bounce_x1 : bounce_x16; }
+  double shadow_best() const { return shadow_x1 > shadow_x16 ? shadow_x1 : shadow_x16; }
 };
 
 // Per kind, the recorded rays' counts.
@@ -32,7 +34,7 @@ double bound_paths_per_second(const KindRates& rates, const RayMix& mix, size_t 
 class EmbreeBound {
  public:
   // Lays the rays out as each query wants them (untimed): 16-wide packets in recorded order
-  // for the packet queries, single rays for rtcIntersect1.
+  // for the packet queries, single rays for rtcIntersect1 and rtcOccluded1.
   EmbreeBound(RTCScene scene, const std::vector<RecordedRay>& rays);
 
   // Each kind's rate on `threads` threads, each thread with FTZ/DAZ set and its share of the
@@ -47,6 +49,7 @@ class EmbreeBound {
   std::vector<RTCRayHit16> camera_packets_, bounce_packets_;
   std::vector<RTCRay16> shadow_packets_;
   std::vector<RTCRayHit> bounce_rays_;
+  std::vector<RTCRay> shadow_rays_;
 };
 
 }  // namespace mcrt

@@ -56,7 +56,7 @@ void set_lane(RTCRay16& packet, int lane, const glm::vec3& origin, const glm::ve
   packet.id[lane] = unsigned(lane);
 }
 
-EmbreeScene::EmbreeScene(const SceneData& scene) {
+EmbreeScene::EmbreeScene(const SceneData& scene, EmbreeTraversal traversal) {
   const auto start = std::chrono::steady_clock::now();
   const std::vector<glm::vec3>& positions = scene.positions;
   triangles_.reserve(scene.triangles.size());
@@ -74,8 +74,7 @@ EmbreeScene::EmbreeScene(const SceneData& scene) {
   device_ = rtcNewDevice(nullptr);
   if (!device_) throw std::runtime_error("Embree: rtcNewDevice failed");
   scene_ = rtcNewScene(device_);
-  // Robust traversal: watertight edges, so no ray slips between two triangles of a wall.
-  rtcSetSceneFlags(scene_, RTC_SCENE_FLAG_ROBUST);
+  if (traversal == EmbreeTraversal::robust) rtcSetSceneFlags(scene_, RTC_SCENE_FLAG_ROBUST);
   rtcSetSceneBuildQuality(scene_, RTC_BUILD_QUALITY_HIGH);
 
   RTCGeometry geometry = rtcNewGeometry(device_, RTC_GEOMETRY_TYPE_TRIANGLE);
