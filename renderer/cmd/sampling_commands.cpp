@@ -208,6 +208,7 @@ int sampler_bench_command(const std::vector<std::string>& args) {
     const std::vector<nlohmann::json> specs = {
         {{"type", "independent"}},
         {{"type", "stratified"}},
+        {{"type", "multijitter"}},
         {{"type", "latin-hypercube"}},
         {{"type", "halton"}, {"randomize", "none"}},
         {{"type", "halton"}, {"randomize", "permute-digits"}},

@@ -69,7 +69,8 @@ std::string partial_set_bias(const Sampler& sampler) {
 TEST(PartialSampleSets, EverySamplerIsUnbiasedOnPartialSetsOrRefusedForAdaptive) {
   int accepted = 0, refused = 0;
   for (const char* spec :
-       {R"({"type": "independent"})", R"({"type": "stratified"})", R"({"type": "latin-hypercube"})",
+       {R"({"type": "independent"})", R"({"type": "stratified"})", R"({"type": "multijitter"})",
+        R"({"type": "latin-hypercube"})",
         R"({"type": "halton", "randomize": "permute-digits"})", R"({"type": "halton", "randomize": "owen"})",
         R"({"type": "hammersley", "randomize": "permute-digits"})", R"({"type": "hammersley", "randomize": "owen"})",
         R"({"type": "sobol", "randomize": "xor-shift"})", R"({"type": "sobol", "randomize": "owen"})",

@@ -3,6 +3,7 @@ add_library(mcrt_samplers STATIC
   make_sampler.cpp
   independent_sampler.cpp
   stratified_sampler.cpp
+  multijitter_sampler.cpp
   latin_hypercube_sampler.cpp
   radical_inverse.cpp
   halton_sampler.cpp
@@ -20,6 +21,7 @@ mcrt_add_test(samplers_test
   sampler_contract_test.cpp
   independent_sampler_test.cpp
   stratified_sampler_test.cpp
+  multijitter_sampler_test.cpp
   latin_hypercube_sampler_test.cpp
   halton_sampler_test.cpp
   sobol_sampler_test.cpp

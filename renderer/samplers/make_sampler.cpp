@@ -2,6 +2,7 @@
 //
 //   {"type": "independent"}                                  (the default type)
 //   {"type": "stratified"}
+//   {"type": "multijitter"}
 //   {"type": "latin-hypercube"}
 //   {"type": "halton",     "randomize": "none" | "permute-digits" | "owen"}   default "owen"
 //   {"type": "hammersley", "randomize": "none" | "permute-digits" | "owen"}   default "owen"
@@ -19,6 +20,7 @@
 #include "samplers/halton_sampler.h"
 #include "samplers/independent_sampler.h"
 #include "samplers/latin_hypercube_sampler.h"
+#include "samplers/multijitter_sampler.h"
 #include "samplers/padded_sobol_sampler.h"
 #include "samplers/sampler.h"
 #include "samplers/sobol_sampler.h"
@@ -34,11 +36,12 @@ namespace {
 template <typename Value>
 using Choices = std::vector<std::pair<std::string, Value>>;
 
-enum class SamplerType { independent, stratified, latin_hypercube, halton, hammersley, sobol, zsobol,
-                         padded_sobol };
+enum class SamplerType { independent, stratified, multijitter, latin_hypercube, halton, hammersley, sobol,
+                         zsobol, padded_sobol };
 
 const Choices<SamplerType> kSamplerTypes = {
     {"independent", SamplerType::independent}, {"stratified", SamplerType::stratified},
+    {"multijitter", SamplerType::multijitter},
     {"latin-hypercube", SamplerType::latin_hypercube}, {"halton", SamplerType::halton},
     {"hammersley", SamplerType::hammersley}, {"sobol", SamplerType::sobol},
     {"zsobol", SamplerType::zsobol}, {"padded-sobol", SamplerType::padded_sobol}};
@@ -99,6 +102,8 @@ std::unique_ptr<Sampler> make_sampler(const nlohmann::json& spec, const std::str
       return std::make_unique<IndependentSampler>(seed);
     case SamplerType::stratified:
       return std::make_unique<StratifiedSampler>(samples_per_pixel, seed);
+    case SamplerType::multijitter:
+      return std::make_unique<MultijitterSampler>(samples_per_pixel, seed);
     case SamplerType::latin_hypercube:
       return std::make_unique<LatinHypercubeSampler>(samples_per_pixel, seed);
     case SamplerType::halton:

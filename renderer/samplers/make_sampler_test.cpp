@@ -20,7 +20,7 @@ std::string rejected_key(const std::string& spec) {
 
 TEST(MakeSampler, AcceptsEveryTypeAndRandomization) {
   for (const char* spec :
-       {R"({})", R"({"type": "independent"})", R"({"type": "stratified"})",
+       {R"({})", R"({"type": "independent"})", R"({"type": "stratified"})", R"({"type": "multijitter"})",
         R"({"type": "latin-hypercube"})", R"({"type": "halton", "randomize": "none"})",
         R"({"type": "halton", "randomize": "permute-digits"})",
         R"({"type": "hammersley", "randomize": "owen"})", R"({"type": "sobol"})",

@@ -10,7 +10,7 @@ namespace {
 using testing::sampler_from;
 
 const char* const kAllSpecs[] = {
-    R"({"type": "independent"})",   R"({"type": "stratified"})",
+    R"({"type": "independent"})",   R"({"type": "stratified"})", R"({"type": "multijitter"})",
     R"({"type": "latin-hypercube"})", R"({"type": "halton", "randomize": "none"})",
     R"({"type": "halton", "randomize": "permute-digits"})",
     R"({"type": "halton", "randomize": "owen"})",

@@ -11,7 +11,7 @@ namespace {
 
 TEST(Unbiasedness, RandomizedSamplersMeanWithinFourSigma) {
   for (const char* spec :
-       {R"({"type": "independent"})", R"({"type": "stratified"})",
+       {R"({"type": "independent"})", R"({"type": "stratified"})", R"({"type": "multijitter"})",
         R"({"type": "latin-hypercube"})", R"({"type": "halton", "randomize": "permute-digits"})",
         R"({"type": "halton", "randomize": "owen"})",
         R"({"type": "hammersley", "randomize": "permute-digits"})",

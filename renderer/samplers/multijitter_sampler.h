@@ -1,0 +1,45 @@
+#pragma once
+// `multijitter`: correlated multi-jittered sampling (Kensler 2013, "Correlated Multi-Jittered
+// Sampling", Pixar TM 13-01; Mitsuba 3's `multijitter`), the chapter's jittered sampling and
+// N-Rooks (Sec. 15.2.1) at once. No options.
+//
+// The N = samples_per_pixel samples of a 2D request (d, d + 1) fill a grid of m columns by
+// n rows, m = floor(sqrt(N)) and n = ceil(N / m). Sample i goes to the shuffled position
+// s = pi(i), a random permutation of 0..N-1, and
+//   y = (s + jy) / N                                   one sample in each of N rows of 1/N,
+//   x = (sigma(s mod m) * n + tau(s div m) + jx) / (m n)
+// with sigma a random permutation of the m columns, tau one of the n rows and jx, jy uniform
+// jitter. When N = m n, x too has one sample in each of N columns of 1/N (N-Rooks in both
+// axes), and each of the m x n cells holds one sample (jittered); for other N, y keeps its N
+// strata and the cells at most one sample each. Kensler's "correlated" choice is tau: one row
+// permutation for all columns, rather than one per column, which his measurements found to
+// converge faster.
+//
+// Every sample is uniform on [0, 1)^2 for any N: pi(i) is uniform over the keys, so y is; x is
+// uniform given pi(i), since sigma's and tau's images are uniform and jx is, whatever pi(i) is.
+// The permutations and jitter are keyed by (seed, pixel, d, set), so pairs and pixels are
+// decorrelated; indices >= N continue with further independent sets of N (sample_sets.h).
+// get_1d(d) is get_2d(d).y, the 1D jittered stratum alone.
+#include "samplers/sample_keys.h"
+#include "samplers/sampler.h"
+
+namespace mcrt {
+
+class MultijitterSampler final : public Sampler {
+ public:
+  MultijitterSampler(uint32_t samples_per_pixel, uint64_t seed);
+  double get_1d(const PixelSample& s, uint32_t dimension) const override;
+  glm::dvec2 get_2d(const PixelSample& s, uint32_t dimension) const override;
+
+  uint32_t columns() const { return columns_.divisor(); }
+  uint32_t rows() const { return rows_; }
+
+ private:
+  FastDivider count_;
+  FastDivider columns_;
+  uint32_t rows_;
+  double inverse_cells_;  // 1 / (m n)
+  uint64_t seed_key_;
+};
+
+}  // namespace mcrt
