@@ -80,6 +80,8 @@ TEST(MultijitterSampler, ColumnsAndSubColumnsArePermuted) {
       columns.insert(static_cast<int>(p.x * 4));
       sub_columns.insert(static_cast<int>(p.x * 16) % 4);
     }
+  // 64 draws (one per pixel) from 4 columns: fewer than 3 distinct has probability about
+  // 6 (1/2)^64; the identity permutations give exactly 1.
   EXPECT_GE(columns.size(), 3u);
   EXPECT_GE(sub_columns.size(), 3u);
 }
