@@ -17,8 +17,8 @@ def test_bench_prints_a_consistent_row_per_thread_count(renderer):
                 for fields in (line.split() for line in completed.stdout.splitlines())
                 if len(fields) == width and fields[0].isdigit()}
 
-    rows, plain_rows = numeric_rows(10), numeric_rows(8)
-    assert sorted(rows) == [1, 2] and sorted(plain_rows) == [1, 2], completed.stdout
+    rows = numeric_rows(10)
+    assert sorted(rows) == [1, 2], completed.stdout
     mix = re.search(r"ray mix: (\d+) camera, (\d+) bounce, (\d+) shadow", completed.stdout)
     camera, bounce, shadow = map(int, mix.groups())
     assert camera == 256 * 256   # --quick: 1 spp at 256x256
@@ -31,7 +31,7 @@ def test_bench_prints_a_consistent_row_per_thread_count(renderer):
                              + shadow / max(shadow_x1, shadow_x16)) * 1e-6
         return camera / seconds_per_frame
 
-    for threads, row in rows.items():
+    for row in rows.values():
         paths_per_s, mrays_per_s, *rates, bound, fraction = row
         # The path tracer's rays per path are the recorded mix's: the same job, deterministic.
         rays_per_path = mrays_per_s * 1e6 / paths_per_s
@@ -41,8 +41,3 @@ def test_bench_prints_a_consistent_row_per_thread_count(renderer):
         # (printed to the whole percent).
         assert abs(fraction - 100 * paths_per_s / bound) <= 0.51
         assert 0 < fraction <= 150
-        # The same rays without the robust flag: a bound of its own, and its gain over the
-        # robust bound (one repeat, so the row's own ratio, printed to 0.01).
-        *plain_rates, plain_bound, gain = plain_rows[threads]
-        assert abs(plain_bound / bound_of(*plain_rates) - 1) < 0.01
-        assert abs(gain - plain_bound / bound) <= 0.0051

@@ -141,16 +141,12 @@ void bench_scene(const std::string& scene_path, const BenchOptions& options) {
   renderer.render(1, recorded);
   renderer.geometry().record_rays(nullptr);
   const EmbreeBound bare(renderer.geometry().handle(), rays);
-  // The same triangles without the robust flag, as Mitsuba 3 builds them: what the flag costs.
-  const EmbreeScene plain_geometry(scene, EmbreeTraversal::plain);
-  const EmbreeBound bare_plain(plain_geometry.handle(), rays);
 
   std::printf("%-8s %12s %9s %12s %12s %12s %12s %12s %14s %9s\n", "threads", "paths/s", "Mrays/s", "camera x16",
               "bounce x1", "bounce x16", "shadow x1", "shadow x16", "bound paths/s", "fraction");
-  std::vector<std::string> plain_rows;
   for (unsigned threads : {1u, 2u}) {
-    std::vector<double> render_times, fractions, plain_gains;
-    std::vector<KindRates> rates, plain_rates;
+    std::vector<double> render_times, fractions;
+    std::vector<KindRates> rates;
     RenderCounters counters;
     pinned_to(threads == 1 ? one_thread_cpu() : -1, [&] {
       for (int r = 0; r < options.repeats; ++r) {
@@ -158,29 +154,20 @@ void bench_scene(const std::string& scene_path, const BenchOptions& options) {
         render_times.push_back(seconds_of([&] { renderer.render(threads, counters); }));
         // Bare Embree on the same rays, split over the same number of threads.
         rates.push_back(bare.measure(threads, options.bound_seconds));
-        plain_rates.push_back(bare_plain.measure(threads, options.bound_seconds));
         // Paired within a repeat, so that load on the shared machine drifting between repeats cancels.
         const double bound = bound_paths_per_second(rates.back(), bare.mix(), recorded.camera_paths);
         fractions.push_back(counters.camera_paths / render_times.back() / bound);
-        plain_gains.push_back(bound_paths_per_second(plain_rates.back(), bare.mix(), recorded.camera_paths) / bound);
       }
     });
     const double render_s = median(render_times);
     // Each kind's median rate; the bound from those, what any renderer tracing this ray mix with
     // this Embree could reach if all else were free.
-    const KindRates typical = median_rates(rates), typical_plain = median_rates(plain_rates);
+    const KindRates typical = median_rates(rates);
     std::printf("%-8u %12.0f %9.2f %s %8.0f%%\n", threads, counters.camera_paths / render_s,
                 counters.rays() / render_s * 1e-6,
                 rate_cells(typical, bound_paths_per_second(typical, bare.mix(), recorded.camera_paths)).c_str(),
                 100.0 * median(fractions));
-    char row[256];
-    std::snprintf(row, sizeof row, "%-8u %12s %9s %s %8.2fx", threads, "", "",
-                  rate_cells(typical_plain, bound_paths_per_second(typical_plain, bare.mix(), recorded.camera_paths)).c_str(),
-                  median(plain_gains));
-    plain_rows.push_back(row);
   }
-  std::printf("without RTC_SCENE_FLAG_ROBUST (Mitsuba 3's set-up), the same rays, bound gain over the robust bound:\n");
-  for (const std::string& row : plain_rows) std::printf("%s\n", row.c_str());
   std::printf("ray mix: %llu camera, %llu bounce, %llu shadow rays per frame\n",
               (unsigned long long)recorded.camera_rays, (unsigned long long)recorded.bounce_rays,
               (unsigned long long)recorded.shadow_rays);

@@ -56,7 +56,7 @@ void set_lane(RTCRay16& packet, int lane, const glm::vec3& origin, const glm::ve
   packet.id[lane] = unsigned(lane);
 }
 
-EmbreeScene::EmbreeScene(const SceneData& scene, EmbreeTraversal traversal) {
+EmbreeScene::EmbreeScene(const SceneData& scene) {
   const auto start = std::chrono::steady_clock::now();
   const std::vector<glm::vec3>& positions = scene.positions;
   triangles_.reserve(scene.triangles.size());
@@ -74,7 +74,8 @@ EmbreeScene::EmbreeScene(const SceneData& scene, EmbreeTraversal traversal) {
   device_ = rtcNewDevice(nullptr);
   if (!device_) throw std::runtime_error("Embree: rtcNewDevice failed");
   scene_ = rtcNewScene(device_);
-  if (traversal == EmbreeTraversal::robust) rtcSetSceneFlags(scene_, RTC_SCENE_FLAG_ROBUST);
+  // No RTC_SCENE_FLAG_ROBUST (Mitsuba 3 sets none either): on ten scenes, hard cases included,
+  // it moved the mean image by at most 2 ppm and cost up to 1.2x in paths/s (docs/performance.md).
   rtcSetSceneBuildQuality(scene_, RTC_BUILD_QUALITY_HIGH);
 
   RTCGeometry geometry = rtcNewGeometry(device_, RTC_GEOMETRY_TYPE_TRIANGLE);

@@ -55,18 +55,9 @@ struct SurfaceHit {
   glm::vec3 point;  // interpolated from the triangle's vertices, not origin + t * direction
 };
 
-// How Embree traverses the BVH. The renderer always uses `robust`; `plain` (Embree's default,
-// and Mitsuba 3's) exists so that the bench can price the difference on the same rays.
-enum class EmbreeTraversal {
-  robust,  // RTC_SCENE_FLAG_ROBUST: robust traversal and no optimizations that reduce arithmetic
-           // accuracy, "for avoiding artifacts caused by rays shooting through edges of
-           // neighboring primitives" (rtcSetSceneFlags(3))
-  plain,   // RTC_SCENE_FLAG_NONE
-};
-
 class EmbreeScene {
  public:
-  explicit EmbreeScene(const SceneData& scene, EmbreeTraversal traversal = EmbreeTraversal::robust);
+  explicit EmbreeScene(const SceneData& scene);
   ~EmbreeScene();
   EmbreeScene(const EmbreeScene&) = delete;
   EmbreeScene& operator=(const EmbreeScene&) = delete;
