@@ -13,28 +13,52 @@
 
 namespace mcrt {
 
+// The permutations of one count, its constants (bit width, mask, shifts) computed once: a
+// sampler whose counts are fixed at construction keeps one per count.
+class PermutationDomain {
+ public:
+  PermutationDomain() = default;
+  explicit PermutationDomain(uint32_t count)
+      : count_(count),
+        mask_(count <= 1 ? 0u : mask_of(std::bit_width(count - 1))),
+        shift_a_(count <= 1 ? 1 : std::bit_width(count - 1) / 2 + 1),
+        shift_b_(count <= 1 ? 1 : std::bit_width(count - 1) / 3 + 1) {}
+
+  uint32_t count() const { return count_; }
+
+  // The image of `element` (< count) under the permutation chosen by `permutation_key`.
+  uint32_t element(uint32_t element, uint64_t permutation_key) const {
+    if (count_ <= 1) return 0;
+    const uint32_t key = static_cast<uint32_t>(permutation_key);
+    const uint32_t odd_key = key | 1u;
+    uint32_t v = element;
+    do {
+      v = (v ^ key) & mask_;
+      v = (v * 0xe170893du) & mask_;
+      v ^= v >> shift_a_;
+      v = (v + (key >> 11)) & mask_;
+      v = (v * odd_key) & mask_;
+      v ^= v >> shift_b_;
+      v = (v * 0x9e501cc3u) & mask_;
+      v ^= v >> shift_a_;
+    } while (v >= count_);
+    const uint32_t offset = static_cast<uint32_t>(((permutation_key >> 32) * count_) >> 32);
+    const uint32_t rotated = v + offset;
+    // The wrap as arithmetic, not a branch: it is taken about half the time, at random.
+    return rotated - (count_ & -static_cast<uint32_t>(rotated >= count_));
+  }
+
+ private:
+  static uint32_t mask_of(int bits) { return bits >= 32 ? 0xffffffffu : (1u << bits) - 1u; }
+
+  uint32_t count_ = 1;
+  uint32_t mask_ = 0;
+  int shift_a_ = 1;  // right shifts of at least 1 keep each step invertible
+  int shift_b_ = 1;
+};
+
 inline uint32_t permutation_element(uint32_t element, uint32_t count, uint64_t permutation_key) {
-  if (count <= 1) return 0;
-  const uint32_t key = static_cast<uint32_t>(permutation_key);
-  const int bits = std::bit_width(count - 1);
-  const uint32_t mask = bits >= 32 ? 0xffffffffu : (1u << bits) - 1u;
-  const int shift_a = bits / 2 + 1;  // right shifts of at least 1 keep each step invertible
-  const int shift_b = bits / 3 + 1;
-  const uint32_t odd_key = key | 1u;
-  uint32_t v = element;
-  do {
-    v = (v ^ key) & mask;
-    v = (v * 0xe170893du) & mask;
-    v ^= v >> shift_a;
-    v = (v + (key >> 11)) & mask;
-    v = (v * odd_key) & mask;
-    v ^= v >> shift_b;
-    v = (v * 0x9e501cc3u) & mask;
-    v ^= v >> shift_a;
-  } while (v >= count);
-  const uint32_t offset = static_cast<uint32_t>(((permutation_key >> 32) * count) >> 32);
-  const uint32_t rotated = v + offset;
-  return rotated >= count ? rotated - count : rotated;
+  return PermutationDomain(count).element(element, permutation_key);
 }
 
 }  // namespace mcrt
