@@ -18,8 +18,11 @@
 // Every sample is uniform on [0, 1)^2 for any N: pi(i) is uniform over the keys, so y is; x is
 // uniform given pi(i), since sigma's and tau's images are uniform and jx is, whatever pi(i) is.
 // The permutations and jitter are keyed by (seed, pixel, d, set), so pairs and pixels are
-// decorrelated; indices >= N continue with further independent sets of N (sample_sets.h).
+// decorrelated: the set's key itself keys pi (as jittered_stratum does, so get_1d is y), and
+// derived_key's outputs under it, each an independent uniform 64-bit word, key the jitter of
+// each position and sigma and tau (one hash each, 4 per get_2d); indices >= N continue with further independent sets of N (sample_sets.h).
 // get_1d(d) is get_2d(d).y, the 1D jittered stratum alone.
+#include "samplers/hashed_permutation.h"
 #include "samplers/sample_keys.h"
 #include "samplers/sampler.h"
 
@@ -38,6 +41,9 @@ class MultijitterSampler final : public Sampler {
   FastDivider count_;
   FastDivider columns_;
   uint32_t rows_;
+  PermutationDomain sample_order_;  // pi, over the N samples of a set
+  PermutationDomain column_order_;  // sigma, over the m columns
+  PermutationDomain row_order_;     // tau, over the n rows
   double inverse_cells_;  // 1 / (m n)
   uint64_t seed_key_;
 };

@@ -33,7 +33,7 @@ inline uint64_t sample_key(uint64_t seed_key, const PixelSample& s, uint64_t wor
 }
 
 // Two 32-bit words as one 64-bit word, e.g. (set, dimension) or (index, dimension pair).
-inline uint64_t pack_words(uint32_t high, uint32_t low) {
+constexpr uint64_t pack_words(uint32_t high, uint32_t low) {
   return static_cast<uint64_t>(high) << 32 | low;
 }
 
