@@ -86,6 +86,22 @@ TEST(MultijitterSampler, ColumnsAndSubColumnsArePermuted) {
   EXPECT_GE(sub_columns.size(), 3u);
 }
 
+// sigma and tau are independent, as the header's uniformity argument needs: over pixels, shuffled
+// position 0 (column 0, row 0) lands in column sigma(0) and sub-column tau(0), and all 4 x 4
+// pairs occur. Were they one permutation (one key, m = n = 4), sigma(0) = tau(0): 4 pairs.
+TEST(MultijitterSampler, ColumnAndSubColumnAreIndependent) {
+  const MultijitterSampler sampler(16, 4);
+  std::set<std::pair<int, int>> pairs;
+  for (uint32_t x = 0; x < 256; ++x)
+    for (uint32_t i = 0; i < 16; ++i) {
+      const glm::dvec2 p = sampler.get_2d({x, 3, i}, 2);
+      if (static_cast<int>(p.y * 16) != 0) continue;
+      pairs.insert({static_cast<int>(p.x * 4), static_cast<int>(p.x * 16) % 4});
+    }
+  // 256 draws from 16 pairs miss one with probability below 16 (15/16)^256 = 1.1e-6.
+  EXPECT_EQ(pairs.size(), 16u);
+}
+
 // get_1d(d) is the y of get_2d(d), bit for bit.
 TEST(MultijitterSampler, OneDimensionalValueIsTheSecondCoordinate) {
   const MultijitterSampler sampler(12, 5);
