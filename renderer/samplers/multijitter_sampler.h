@@ -11,7 +11,8 @@
 // with sigma a random permutation of the m columns, tau one of the n rows and jx, jy uniform
 // jitter. When N = m n, x too has one sample in each of N columns of 1/N (N-Rooks in both
 // axes), and each of the m x n cells holds one sample (jittered); for other N, y keeps its N
-// strata and the cells at most one sample each. Kensler's "correlated" choice is tau: one row
+// strata, but a cell can hold two samples: a row of N/n strata straddles cell rows, so the
+// jitter decides (at N = 7, m = 2, n = 4, for about a quarter of the keys). Kensler's "correlated" choice is tau: one row
 // permutation for all columns, rather than one per column, which his measurements found to
 // converge faster.
 //
