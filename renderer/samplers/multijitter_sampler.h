@@ -10,9 +10,11 @@
 //   x = (sigma(s mod m) * n + tau(s div m) + jx) / (m n)
 // with sigma a random permutation of the m columns, tau one of the n rows and jx, jy uniform
 // jitter. When N = m n, x too has one sample in each of N columns of 1/N (N-Rooks in both
-// axes), and each of the m x n cells holds one sample (jittered); for other N, y keeps its N
-// strata, but a cell can hold two samples: a row of N/n strata straddles cell rows, so the
-// jitter decides (at N = 7, m = 2, n = 4, for about a quarter of the keys). Kensler's "correlated" choice is tau: one row
+// axes), and each of the m x n cells holds one sample (jittered). For other N, y keeps its N
+// strata and x has at most one sample in each of its m n columns of 1/(m n) (s -> (s mod m,
+// s div m) is one-to-one, and so are sigma and tau), but a cell can hold two samples: a cell
+// row spans N/n of y's strata, not a whole number of them, so the jitter decides (at N = 7,
+// m = 2, n = 4, for about a quarter of the keys). Kensler's "correlated" choice is tau: one row
 // permutation for all columns, rather than one per column, which his measurements found to
 // converge faster.
 //
@@ -21,7 +23,8 @@
 // The permutations and jitter are keyed by (seed, pixel, d, set), so pairs and pixels are
 // decorrelated: the set's key itself keys pi (as jittered_stratum does, so get_1d is y), and
 // derived_key's outputs under it, each an independent uniform 64-bit word, key the jitter of
-// each position and sigma and tau (one hash each, 4 per get_2d); indices >= N continue with further independent sets of N (sample_sets.h).
+// each position and sigma and tau (one hash each, 4 per get_2d); indices >= N continue with
+// further independent sets of N (sample_sets.h).
 // get_1d(d) is get_2d(d).y, the 1D jittered stratum alone.
 #include "samplers/hashed_permutation.h"
 #include "samplers/sample_keys.h"

@@ -42,15 +42,20 @@ TEST(MultijitterSampler, SquareAndRectangularCountsAreMultiJittered) {
   }
 }
 
-// Other N (m n > N): y keeps its N strata and no cell holds two samples.
-TEST(MultijitterSampler, OtherCountsKeepRowsAndCells) {
+// Other N (m n > N): y keeps its N strata, and x never puts two samples in one of its m n
+// columns of 1/(m n). (A cell of the m x n grid can hold two: see the header.)
+TEST(MultijitterSampler, OtherCountsKeepRowsAndFineColumns) {
   for (uint32_t spp : {2u, 3u, 7u, 13u, 63u}) {
     const MultijitterSampler sampler(spp, 8);
-    ASSERT_GT(sampler.columns() * sampler.rows(), spp - 1);
+    const uint32_t fine_columns = sampler.columns() * sampler.rows();
+    ASSERT_GT(fine_columns, spp - 1);
     for (uint32_t dimension : {0u, 6u}) {
       const Strata strata = strata_of(sampler, spp, 1, dimension);
       EXPECT_EQ(strata.rows_of_n.size(), spp) << "spp " << spp;
-      EXPECT_EQ(strata.cells.size(), spp) << "spp " << spp;
+      std::set<int> columns;
+      for (uint32_t i = 0; i < spp; ++i)
+        columns.insert(static_cast<int>(sampler.get_2d({4, 2, spp + i}, dimension).x * fine_columns));
+      EXPECT_EQ(columns.size(), spp) << "spp " << spp;
     }
   }
 }
