@@ -1,6 +1,6 @@
 """Cost for equal-time comparisons against the real renderer: each algorithm's cost job timed
 repeatedly, interleaved with the others', pinned to one CPU; the equal-time table and the
-efficiency read those medians, not the study's own render times."""
+efficiency read the fastest of those timings, not the study's own render times."""
 
 import json
 import math
@@ -13,7 +13,7 @@ from conftest import tiny_study
 COST = {"spp": 4, "repeats": 3}
 
 
-def test_cost_timings_interleave_and_the_equal_time_table_uses_their_medians(mcrt):
+def test_cost_timings_interleave_and_the_equal_time_table_uses_the_fastest(mcrt):
     config = mcrt.write_config(tiny_study(cost=COST))
     mcrt.run("run", config, "--no-plots", "--no-html")
     rows = mcrt.rows("SELECT algorithm, repeat, cpu, render_s, spp FROM cost_timings "
@@ -25,14 +25,16 @@ def test_cost_timings_interleave_and_the_equal_time_table_uses_their_medians(mcr
     assert {row[2] for row in rows} == {max(os.sched_getaffinity(0))}
     assert {row[4] for row in rows} == {COST["spp"]}
     median = {a: statistics.median(r[3] for r in rows if r[0] == a) for a in set(algorithms)}
+    fastest = {a: min(r[3] for r in rows if r[0] == a) for a in set(algorithms)}
 
     report = json.loads(mcrt.run("report", "tiny", "--format", "json").stdout)
     assert {c["algorithm"]: c["median_s"] for c in report["cost"]} == median
+    assert {c["algorithm"]: c["low_s"] for c in report["cost"]} == fastest
     cells = {(r["algorithm"], r["spp"]): r for r in report["rows"]}
     lines = {}
-    for algorithm in median:
+    for algorithm in fastest:
         spps = sorted(spp for a, spp in cells if a == algorithm)
-        times = [median[algorithm] * spp / COST["spp"] for spp in spps]
+        times = [fastest[algorithm] * spp / COST["spp"] for spp in spps]
         for spp, time_s in zip(spps, times, strict=True):
             assert math.isclose(cells[(algorithm, spp)]["cost_s"], time_s, rel_tol=1e-12)
         # The equal-time table fits the ranking metric (default: emitter-masked RMSE), noise-

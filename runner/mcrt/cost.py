@@ -4,8 +4,8 @@ algorithm (the same 16-spp job took 0.258 s in one study and 0.071 s in another)
 algorithm's cost job (its job at `cost.spp`, the first seed) is rendered `cost.repeats` times,
 one render at a time, interleaved A B C A B C … with the other algorithms' so that a slow spell
 falls on all of them alike, pinned to one CPU (this machine's CPUs differ by 10-15 %). Every
-timing is stored; measurements.py reads their median (and shows their spread), and the
-equal-time lines and verdicts use it."""
+timing is stored; measurements.py takes the fastest as the cost (and shows median and spread),
+and the equal-time lines and verdicts use it."""
 
 import contextlib
 import os

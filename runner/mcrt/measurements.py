@@ -86,14 +86,17 @@ class Cost:
     spp: int
     repeats: int
     median_s: float         # of the renderer's render_s
-    low_s: float
+    low_s: float            # the fastest repeat: the cost, what equal time uses
     high_s: float
     cpu: int
 
     def at(self, spp: int) -> float:
         """A job's cost at another spp: render_s (no scene load or BVH build) grows in
-        proportion to the samples."""
-        return self.median_s * spp / self.spp
+        proportion to the samples. From the fastest repeat, since other processes and a slower
+        machine state only ever add time: on this shared machine the speed changes by up to
+        1.4x within one round of interleaving, so medians can take one algorithm's timing from
+        a fast spell and another's from a slow one (docs/config.md, "Cost")."""
+        return self.low_s * spp / self.spp
 
 
 @dataclass

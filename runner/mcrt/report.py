@@ -114,7 +114,7 @@ def comparison_table(m: Measurements, axes: bool = False) -> Table:
             row += [estimate.mean, estimate.standard_error] if estimate else [None, None]
         rows.append(row + [cell.render_s] + ([cell.time_s] if m.costs else [])
                     + [cell.efficiency])
-    cost = " Cost: the median of the algorithm's interleaved, pinned timings (Cost table), " \
+    cost = " Cost: the fastest of the algorithm's interleaved, pinned timings (Cost table), " \
         "scaled to the spp; efficiency uses it." if m.costs else ""
     return Table("comparison", "Comparison", "Means over seeds, ± their standard error; "
                  f"ranked and judged by {m.metric}.{cost}", columns, rows)
@@ -134,7 +134,8 @@ def cost_table(m: Measurements) -> Table | None:
     return Table("cost", "Cost", "Each algorithm's cost job (its job at this spp, the first "
                  "seed) rendered `repeats` times, interleaved A B C A B C … with the other "
                  "algorithms', one at a time on one pinned CPU; spread = (max − min) / median. "
-                 "Equal-time tables and verdicts use the median, scaled to each spp.",
+                 "Equal-time tables and verdicts use the min (other work only adds time), "
+                 "scaled to each spp.",
                  columns, rows)
 
 
