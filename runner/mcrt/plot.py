@@ -51,7 +51,7 @@ def plot_rmse_vs_time(m: Measurements, path: Path) -> Path:
         cells = [c for c in m.series(algorithm) if m.metric in c.metrics]
         axes.plot([c.time_s for c in cells], [c.metrics[m.metric].mean for c in cells],
                   marker="o", label=algorithm)
-    time = "cost (s, median of the interleaved, pinned timings)" if m.costs else \
+    time = "cost (s, fastest of the interleaved, pinned timings)" if m.costs else \
         "render time (s, one thread)"
     axes.set(xscale="log", yscale="log", xlabel=time, ylabel=m.metric,
              title=f"{m.study}: {m.metric} vs render time")

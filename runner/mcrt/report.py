@@ -177,7 +177,7 @@ def equal_time_table(m: Measurements) -> Table | None:
             for a, line in sorted(lines.items(), key=lambda item: item[1].at(middle))]
     note = (" The measured time ranges do not all overlap, so some values extrapolate the "
             "fitted lines." if extrapolated else "")
-    time = ("cost (the median of its interleaved, pinned timings, scaled to the spp)"
+    time = ("cost (the fastest of its interleaved, pinned timings, scaled to the spp)"
             if m.costs else "render time")
     return Table("equal-time", "At equal time",
                  f"{metric} read off each algorithm's least-squares line log {metric} = a + b "
