@@ -27,7 +27,9 @@ Prints markdown tables to stdout, headed by the machine, the date, the versions 
    --error-threads; efficiency = 1 / (MSE × s), s the median render time as in 1. At each
    further thread count the same renderers are timed again (--timing-repeats renders each,
    alternating, after a warm-up) and the MSE is the first count's: an image does not depend on
-   the thread count (mcrt-render's is bit-identical), its time does.
+   the thread count (mcrt-render's is bit-identical), its time does. Beside each efficiency
+   over Mitsuba's best stands its range over the renders paired in turn (the k-th render of
+   each, made side by side), the spread that the machine's drifting speed gives one ratio.
 
 Mitsuba is a benchmark-only dependency, not in the project's venv. Install it into a venv of its
 own (Python 3.11), build mcrt-render as shipped (Release), and run from the repository root:
@@ -78,11 +80,11 @@ ERROR_HEADERS = [
     "spp",
     "MSE",
     "MSE masked",
-    "seconds",
+    "seconds (range)",
     "1/(MSE·s)",
-    "vs Mitsuba best",
+    "vs Mitsuba best (paired range)",
     "1/(MSE masked·s)",
-    "vs Mitsuba best",
+    "vs Mitsuba best (paired range)",
 ]
 
 
@@ -318,7 +320,7 @@ def error_tables(args, variant, scene_path):
         for threads in other_threads:
             timings = runs.alternate(renderers, spp, threads, args.timing_repeats)
             retimed = {
-                name: {**errors[name], "seconds": runs.median_seconds(timings[label])}
+                name: {**errors[name], "seconds": [s for s, _ in timings[label]]}
                 for name, (label, _) in zip(shown, renderers, strict=True)
             }
             rows[threads] += runs.error_rows(spp, retimed)

@@ -184,7 +184,8 @@ def emitter_mask(fraction):
 
 def errors(results, reference, mask):
     """MSE (whole image and unmasked pixels) of each render against the reference, less the
-    reference's own variance where known; seed means, their standard errors, median seconds."""
+    reference's own variance where known; seed means, their standard errors, the seconds of
+    each render in render order."""
     variance = (
         reference["variance"]
         if reference["variance"] is not None
@@ -201,12 +202,8 @@ def errors(results, reference, mask):
         "mse_se": np.std(whole, ddof=1) / math.sqrt(count) if count > 1 else math.nan,
         "masked": np.mean(masked),
         "masked_se": np.std(masked, ddof=1) / math.sqrt(count) if count > 1 else math.nan,
-        "seconds": median_seconds(results),
+        "seconds": [s for s, _ in results],
     }
-
-
-def median_seconds(results):
-    return statistics.median(s for s, _ in results)
 
 
 def label_with_spp(label, scene, spp):
@@ -282,21 +279,39 @@ def mean_check(scene, means, base, tolerance_se, tolerance_rel):
 
 
 def error_rows(spp, errors_by_label):
-    """Rows of MSE, seconds and efficiency, each efficiency also over Mitsuba's best at this spp."""
+    """Rows of MSE, seconds and efficiency 1/(MSE·s), s the median render time; each efficiency
+    also over Mitsuba's best at this spp: the ratio of the medians, then its range over the
+    renders paired in turn (the k-th of each; alternate() made them side by side), so that a
+    ratio shows how far the machine's drift moves it."""
 
-    def efficiency(error, key):
-        return 1.0 / (error[key] * error["seconds"]) if error[key] > 0 else math.inf
+    def efficiency(error, key, seconds):
+        return 1.0 / (error[key] * seconds) if error[key] > 0 else math.inf
+
+    def median_efficiency(error, key):
+        return efficiency(error, key, statistics.median(error["seconds"]))
 
     mitsuba = [error for label, error in errors_by_label.items() if label.startswith("Mitsuba")]
-    best = {key: max(efficiency(error, key) for error in mitsuba) for key in ("mse", "masked")}
+    best = {
+        key: max(mitsuba, key=lambda error: median_efficiency(error, key))
+        for key in ("mse", "masked")
+    }
     rows = []
     for label, error in errors_by_label.items():
         cells = [label, spp]
         for key in ("mse", "masked"):
             cells.append(f"{error[key]:.3e} ± {100 * error[key + '_se'] / error[key]:.0f} %")
-        cells.append(f"{error['seconds']:.3f}")
+        seconds = error["seconds"]
+        cells.append(f"{statistics.median(seconds):.3f} ({min(seconds):.3f}–{max(seconds):.3f})")
         for key in ("mse", "masked"):
-            cells += [f"{efficiency(error, key):.4g}", f"{efficiency(error, key) / best[key]:.2f}×"]
+            paired = [
+                efficiency(error, key, mine) / efficiency(best[key], key, theirs)
+                for mine, theirs in zip(seconds, best[key]["seconds"], strict=True)
+            ]
+            ratio = median_efficiency(error, key) / median_efficiency(best[key], key)
+            cells += [
+                f"{median_efficiency(error, key):.4g}",
+                f"{ratio:.2f}× ({min(paired):.2f}–{max(paired):.2f})",
+            ]
         rows.append(cells)
     return rows
 
