@@ -23,8 +23,9 @@
 // The permutations and jitter are keyed by (seed, pixel, d, set), so pairs and pixels are
 // decorrelated: the set's key itself keys pi (as jittered_stratum does, so get_1d is y), and
 // derived_key's outputs under it, each an independent uniform 64-bit word, key the jitter of
-// each position and sigma and tau (one hash each, 4 per get_2d); indices >= N continue with
-// further independent sets of N (sample_sets.h).
+// each position and sigma and tau (one hash each, 4 per get_2d; each thread memoizes the set's
+// key, sigma and tau while a pixel's samples run, multijitter_sampler.cpp); indices >= N
+// continue with further independent sets of N (sample_sets.h).
 // get_1d(d) is get_2d(d).y, the 1D jittered stratum alone.
 #include "samplers/hashed_permutation.h"
 #include "samplers/sample_keys.h"
@@ -49,6 +50,7 @@ class MultijitterSampler final : public Sampler {
   PermutationDomain column_order_;  // sigma, over the m columns
   PermutationDomain row_order_;     // tau, over the n rows
   double inverse_cells_;  // 1 / (m n)
+  double inverse_count_;  // 1 / N when N is a power of two (then exact), else 0
   uint64_t seed_key_;
 };
 

@@ -2,7 +2,11 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <random>
 #include <set>
+#include <utility>
+#include <vector>
 
 #include "samplers/sampler_test_util.h"
 
@@ -107,12 +111,44 @@ TEST(MultijitterSampler, ColumnAndSubColumnAreIndependent) {
   EXPECT_EQ(pairs.size(), 16u);
 }
 
-// get_1d(d) is the y of get_2d(d), bit for bit.
+// get_1d(d) is the y of get_2d(d), bit for bit: get_2d multiplies by 1/N where N is a power
+// of two (16) and divides otherwise (12), get_1d always divides.
 TEST(MultijitterSampler, OneDimensionalValueIsTheSecondCoordinate) {
-  const MultijitterSampler sampler(12, 5);
-  for (uint32_t i = 0; i < 40; ++i)
-    for (uint32_t dimension : {0u, 1u, 7u})
-      EXPECT_EQ(sampler.get_1d({4, 1, i}, dimension), sampler.get_2d({4, 1, i}, dimension).y);
+  for (uint32_t spp : {12u, 16u}) {
+    const MultijitterSampler sampler(spp, 5);
+    for (uint32_t i = 0; i < 40; ++i)
+      for (uint32_t dimension : {0u, 1u, 7u})
+        EXPECT_EQ(sampler.get_1d({4, 1, i}, dimension), sampler.get_2d({4, 1, i}, dimension).y) << "spp " << spp;
+  }
+}
+
+// Each thread memoizes a set's key, sigma and tau per dimension (multijitter_sampler.cpp); a
+// value must not depend on what was asked before it. The same requests, first in render order
+// (each pixel's samples in turn) and then shuffled among samplers that differ only in their
+// count or seed, pixels that share a row or a column, dimensions that share a memo slot (2 and
+// 66) and sets 0 and 1, give the same bits.
+TEST(MultijitterSampler, ValuesDoNotDependOnTheOrderOfRequests) {
+  const MultijitterSampler samplers[] = {MultijitterSampler(16, 5), MultijitterSampler(64, 5),
+                                         MultijitterSampler(16, 6), MultijitterSampler(30, 5)};
+  struct Request {
+    int sampler;
+    PixelSample sample;
+    uint32_t dimension;
+    glm::dvec2 value;
+  };
+  std::vector<Request> requests;
+  for (int k = 0; k < 4; ++k)
+    for (const auto& [x, y] : {std::pair(0u, 1u), std::pair(1u, 1u), std::pair(1u, 0u)})
+      for (uint32_t i = 0; i < 128; ++i)
+        for (uint32_t dimension : {0u, 2u, 66u}) {
+          const PixelSample sample{x, y, i};
+          requests.push_back({k, sample, dimension, samplers[k].get_2d(sample, dimension)});
+        }
+  std::mt19937 shuffle(17);
+  std::shuffle(requests.begin(), requests.end(), shuffle);
+  int differing = 0;
+  for (const Request& r : requests) differing += samplers[r.sampler].get_2d(r.sample, r.dimension) != r.value;
+  EXPECT_EQ(differing, 0) << "of " << requests.size();
 }
 
 }  // namespace
