@@ -102,19 +102,20 @@ def icosphere(center, radius, subdivisions, outward=True):
     faces = [(0, 11, 5), (0, 5, 1), (0, 1, 7), (0, 7, 10), (0, 10, 11), (1, 5, 9), (5, 11, 4),
              (11, 10, 2), (10, 7, 6), (7, 1, 8), (3, 9, 4), (3, 4, 2), (3, 2, 6), (3, 6, 8),
              (3, 8, 9), (4, 9, 5), (2, 4, 11), (6, 2, 10), (8, 6, 7), (9, 8, 1)]
+
+    def midpoint(a, b, midpoint_of):
+        key = (a, b) if a < b else (b, a)
+        if key not in midpoint_of:
+            midpoint_of[key] = len(vertices)
+            vertices.append(normalize(scale(add(vertices[a], vertices[b]), 0.5)))
+        return midpoint_of[key]
+
     for _ in range(subdivisions):
-        midpoint_of = {}
-
-        def midpoint(a, b):
-            key = (a, b) if a < b else (b, a)
-            if key not in midpoint_of:
-                midpoint_of[key] = len(vertices)
-                vertices.append(normalize(scale(add(vertices[a], vertices[b]), 0.5)))
-            return midpoint_of[key]
-
+        midpoint_of = {}  # edge -> its midpoint's vertex, shared by the edge's two faces
         refined = []
         for a, b, c in faces:
-            ab, bc, ca = midpoint(a, b), midpoint(b, c), midpoint(c, a)
+            ab, bc, ca = (midpoint(a, b, midpoint_of), midpoint(b, c, midpoint_of),
+                          midpoint(c, a, midpoint_of))
             refined += [(a, ab, ca), (b, bc, ab), (c, ca, bc), (ab, bc, ca)]
         faces = refined
     if not outward:
@@ -306,8 +307,10 @@ class Scene:
         if binary:
             gltf["buffers"] = [{"byteLength": len(buffer)}]
             return glb_container(json.dumps(gltf, separators=(",", ":")).encode(), bytes(buffer))
-        gltf["buffers"] = [{"byteLength": len(buffer), "uri": "data:application/octet-stream;base64,"
-                            + base64.b64encode(bytes(buffer)).decode("ascii")}]
+        encoded = base64.b64encode(bytes(buffer)).decode("ascii")
+        gltf["buffers"] = [
+            {"byteLength": len(buffer), "uri": "data:application/octet-stream;base64," + encoded}
+        ]
         return (json.dumps(gltf, indent=1) + "\n").encode()
 
 
@@ -441,7 +444,8 @@ def furnace_sphere(albedo, material=None):
     scene = Scene(extras={"albedo": albedo})
     if material is None:
         material = lambertian(f"albedo_{albedo}", (albedo,) * 3)
-    scene.mesh("sphere", scene.material(material)).add_mesh_part(*icosphere((0.0, 0.0, 0.0), 1.0, 5))
+    sphere = icosphere((0.0, 0.0, 0.0), 1.0, 5)
+    scene.mesh("sphere", scene.material(material)).add_mesh_part(*sphere)
     distance = 4.0
     # The sphere subtends 2 asin(1/d); twice that as the field of view fills about half the frame.
     yfov = 4.0 * math.asin(1.0 / distance)
@@ -591,7 +595,8 @@ def broken_geometry():
     scene.normals[0] = [(0.0, 0.0, 1.0), (0.0, 0.0, 0.0)] * (len(mesh.positions) // 2)
     scene.images.append(("image/png", tiny_png()))
     # A camera so the renderer can be shown to render what survives, finite, under a white sky.
-    scene.cameras.append(Camera("camera", (0.5, 0.5, 3.0), (0.5, 0.5, 0.0), math.radians(40.0), 0.1))
+    camera = Camera("camera", (0.5, 0.5, 3.0), (0.5, 0.5, 0.0), math.radians(40.0), 0.1)
+    scene.cameras.append(camera)
     return scene
 
 

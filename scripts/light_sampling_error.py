@@ -51,9 +51,10 @@ def main():
                                    "integrator": {"max_depth": max_depth, "light_sampling": mode}},
                         reference, mask, output) for seed in SEEDS]
                     mse[mode] = np.mean(values)
+                ratio = mse["area"] / mse["solid_angle"]
                 print(f"{sampler['type']:12s} spp {spp:3d} max_depth {max_depth}: MSE over "
                       f"{mask.sum()} of {mask.size} pixels: area {mse['area']:.4g}, solid_angle "
-                      f"{mse['solid_angle']:.4g}, area / solid_angle {mse['area'] / mse['solid_angle']:.2f}")
+                      f"{mse['solid_angle']:.4g}, area / solid_angle {ratio:.2f}")
 
 
 if __name__ == "__main__":
