@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
 # Whether two renderer builds make bit-identical images, a developer's command for changes that
 # must not change a bit (docs/performance.md): every scene in configs/scenes/ (the .gltf ones at
-# 32x32, 8 spp; heavy-1m.glb at 24x24, 2 spp) with the independent, Owen-scrambled Sobol and
-# stratified samplers at 1 and 2 threads, rendered by both, the EXRs compared with `cmp`.
+# 32x32, 8 spp; heavy-1m.glb at 24x24, 2 spp) with the independent, Owen-scrambled Sobol,
+# stratified, multijitter and padded-sobol samplers (with Owen-Sobol, the ones the comparison
+# with Mitsuba uses) at 1 and 2 threads, rendered by both, the EXRs compared with `cmp`.
 #
 #   bash scripts/bit_identity.sh OLD_MCRT_RENDER NEW_MCRT_RENDER [WORK_DIR]
 #
@@ -20,8 +21,9 @@ for scene in "$scenes"/*.gltf "$scenes"/heavy-1m.glb; do
   name=$(basename "${scene%.*}")
   size=32 spp=8
   [ "$name" = heavy-1m ] && size=24 spp=2
-  for sampler in '{"type":"independent"}' '{"type":"sobol","randomize":"owen"}' '{"type":"stratified"}'; do
-    type=$(sed 's/.*"type":"\([a-z]*\)".*/\1/' <<< "$sampler")
+  for sampler in '{"type":"independent"}' '{"type":"sobol","randomize":"owen"}' '{"type":"stratified"}' \
+    '{"type":"multijitter"}' '{"type":"padded-sobol"}'; do
+    type=$(sed 's/.*"type":"\([a-z-]*\)".*/\1/' <<< "$sampler")
     for threads in 1 2; do
       tag=$name-$type-t$threads
       for build in old new; do
