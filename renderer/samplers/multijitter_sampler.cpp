@@ -23,7 +23,7 @@ uint32_t column_count(uint32_t samples) { return static_cast<uint32_t>(std::sqrt
 // permutations and 3 of its 4 hashes. So each thread keeps those of the set last seen per
 // dimension, filled as they are first needed. Everything they are a function of is the tag,
 // so a stale entry cannot be read whatever the access order: the memo changes the cost, never
-// a value. Grids of more than kMemoStrata columns plus rows (N above about 4000) are not kept.
+// a value. Grids of more than kMemoStrata columns plus rows (N above 4096) are not kept.
 constexpr uint32_t kMemoSlots = 64;  // one per dimension mod 64: a path's first 12 vertices
 constexpr uint32_t kMemoStrata = 128;
 constexpr uint16_t kUnknown = 0xffff;
