@@ -102,8 +102,9 @@ def icosphere(center, radius, subdivisions, outward=True):
     faces = [(0, 11, 5), (0, 5, 1), (0, 1, 7), (0, 7, 10), (0, 10, 11), (1, 5, 9), (5, 11, 4),
              (11, 10, 2), (10, 7, 6), (7, 1, 8), (3, 9, 4), (3, 4, 2), (3, 2, 6), (3, 6, 8),
              (3, 8, 9), (4, 9, 5), (2, 4, 11), (6, 2, 10), (8, 6, 7), (9, 8, 1)]
+    midpoint_of = {}  # edge -> its midpoint's vertex, shared by the edge's two faces
 
-    def midpoint(a, b, midpoint_of):
+    def midpoint(a, b):
         key = (a, b) if a < b else (b, a)
         if key not in midpoint_of:
             midpoint_of[key] = len(vertices)
@@ -111,11 +112,10 @@ def icosphere(center, radius, subdivisions, outward=True):
         return midpoint_of[key]
 
     for _ in range(subdivisions):
-        midpoint_of = {}  # edge -> its midpoint's vertex, shared by the edge's two faces
+        midpoint_of.clear()  # this level's edges only
         refined = []
         for a, b, c in faces:
-            ab, bc, ca = (midpoint(a, b, midpoint_of), midpoint(b, c, midpoint_of),
-                          midpoint(c, a, midpoint_of))
+            ab, bc, ca = midpoint(a, b), midpoint(b, c), midpoint(c, a)
             refined += [(a, ab, ca), (b, bc, ab), (c, ca, bc), (ab, bc, ca)]
         faces = refined
     if not outward:
