@@ -1,6 +1,7 @@
 """End-to-end fixtures: the real mcrt-render, the real `mcrt` command in a subprocess, real
 SQLite files in tmp_path."""
 
+import contextlib
 import json
 import os
 import sqlite3
@@ -78,7 +79,9 @@ class Mcrt:
                                 stderr=subprocess.PIPE, text=True, env=self.environment())
 
     def rows(self, sql: str, parameters=()) -> list[tuple]:
-        with sqlite3.connect(self.db) as db:
+        # closing(): a connection's own `with` only commits, and one left to the garbage
+        # collector keeps the WAL and its -shm index beside the database until it runs.
+        with contextlib.closing(sqlite3.connect(self.db)) as db:
             return db.execute(sql, parameters).fetchall()
 
     def file(self, stored: str) -> str:

@@ -9,6 +9,7 @@ import hashlib
 import os
 import random
 import shutil
+import sqlite3
 import subprocess
 from pathlib import Path
 
@@ -142,19 +143,30 @@ def test_read_only_results_folder_loses_nothing_and_a_rerun_finishes(mcrt, mount
     mcrt.run("run", config, "--no-plots", "--quiet")
     assert_results_kept(mcrt, references)
     assert study_jobs_done(mcrt) == 4
-    # (2) The whole results folder read-only: run refuses before rendering, the report still
-    # reads it, and after remounting read-write a larger study reuses every result.
+    # (2) The whole results folder read-only, in both states SQLite may find it in: no WAL index
+    # beside the file (every connection closed), or one an earlier reader left behind. The run
+    # refuses before rendering and names the folder; the report still reads the database.
     before, database = finished_results(mcrt), mcrt.db.read_bytes()
-    mount_point("results")
-    _mount("--bind", mcrt.db.parent, mcrt.db.parent)
-    _mount("-o", "remount,bind,ro", mcrt.db.parent)
     larger = mcrt.write_config(tiny_study(axes={"spp": [1, 4, 16]}))
-    refused = mcrt.run("run", larger, "--no-plots", "--quiet", "--replace", check=False)
-    assert refused.returncode != 0
-    assert str(mcrt.db) in one_line(refused.stderr, "readonly"), refused.stderr
-    assert mcrt.db.read_bytes() == database
-    assert "| algorithm | spp |" in mcrt.run("report", "tiny").stdout
-    subprocess.run(["umount", mcrt.db.parent], check=True)
+    wal_index = mcrt.db.with_name(mcrt.db.name + "-shm")
+    mount_point("results")
+    for index_left_behind in (False, True):
+        reader = sqlite3.connect(mcrt.db)
+        reader.execute("SELECT COUNT(*) FROM results").fetchall()
+        if not index_left_behind:
+            reader.close()   # the last connection: SQLite checkpoints and removes -wal, -shm
+        assert wal_index.exists() == index_left_behind
+        _mount("--bind", mcrt.db.parent, mcrt.db.parent)
+        _mount("-o", "remount,bind,ro", mcrt.db.parent)
+        reader.close()   # on the read-only mount it cannot remove them
+        assert wal_index.exists() == index_left_behind
+        refused = mcrt.run("run", larger, "--no-plots", "--quiet", "--replace", check=False)
+        assert refused.returncode == 2, refused.stderr
+        line = one_line(refused.stderr, "is read-only")
+        assert line.startswith(f"--db: {mcrt.db}: {mcrt.db.parent} is read-only"), line
+        assert mcrt.db.read_bytes() == database
+        assert "| algorithm | spp |" in mcrt.run("report", "tiny").stdout
+        subprocess.run(["umount", mcrt.db.parent], check=True)
     mcrt.run("run", larger, "--no-plots", "--quiet", "--replace")
     assert_results_kept(mcrt, before)
     assert study_jobs_done(mcrt) == 6

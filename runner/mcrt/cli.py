@@ -82,7 +82,7 @@ def _open_store(args: argparse.Namespace, read_only: bool = False) -> "Store":
 
     try:
         return Store(args.db, read_only=read_only)
-    except (FileNotFoundError, sqlite3.Error) as error:
+    except (OSError, sqlite3.Error) as error:   # OSError: no such file, cannot make its folder
         _fail("--db", [f"{args.db}: {error}"])
 
 

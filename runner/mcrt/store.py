@@ -297,6 +297,21 @@ class DamagedDatabase(sqlite3.DatabaseError):
     """The file is not an intact SQLite database. It is left exactly as it is."""
 
 
+class ReadOnlyDatabase(sqlite3.DatabaseError):
+    """A Store that writes was asked for on a database in a read-only folder or file."""
+
+
+def _read_only_part(path: Path) -> Path | None:
+    """The database's folder or file, when a write there would fail (a read-only mount, or
+    permissions), else None. Asked before SQLite is: in WAL mode it needs its -shm index beside
+    the file, and in a read-only folder says only "unable to open database file", or "attempt
+    to write a readonly database" when an earlier reader left the index behind."""
+    for part in (path.parent, path):
+        if part.exists() and not os.access(part, os.W_OK):
+            return part
+    return None
+
+
 # What a read-only Store runs: SELECT (with CTEs), the reads and functions in it, and the
 # PRAGMAs that describe the schema. Everything else is refused when the statement is prepared;
 # mode=ro alone would still let ATTACH create files and VACUUM INTO write a copy anywhere.
@@ -332,10 +347,21 @@ class Store:
         if read_only:
             if not self.path.is_file():
                 raise FileNotFoundError(f"{self.path}: no database here")
-            self._db = sqlite3.connect(f"{self.path.resolve().as_uri()}?mode=ro", uri=True,
-                                       isolation_level=None, timeout=BUSY_TIMEOUT_MS / 1000)
+            # In a read-only folder with no WAL beside the file, nothing can write the file
+            # through it and the file holds every commit; SQLite reads such a WAL database
+            # only when told it is immutable (without, it cannot create the -shm index).
+            immutable = (_read_only_part(self.path) is not None
+                         and not self.path.with_name(self.path.name + "-wal").exists())
+            self._db = sqlite3.connect(
+                f"{self.path.resolve().as_uri()}?mode=ro{'&immutable=1' if immutable else ''}",
+                uri=True, isolation_level=None, timeout=BUSY_TIMEOUT_MS / 1000)
         else:
             self.path.parent.mkdir(parents=True, exist_ok=True)
+            unwritable = _read_only_part(self.path)
+            if unwritable is not None:
+                raise ReadOnlyDatabase(
+                    f"{unwritable} is read-only, and a run records its results there; "
+                    f"`mcrt report` and `mcrt query` still read it")
             self._db = sqlite3.connect(self.path, isolation_level=None,
                                        timeout=BUSY_TIMEOUT_MS / 1000)
         self._check_intact()
