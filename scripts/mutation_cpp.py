@@ -58,6 +58,10 @@ TARGETS = {
         SAMPLER_TARGETS, r"^(PartialSampleSets|Unbiasedness|SamplerContract|LatinHypercube)"),
     "renderer/samplers/stratified_sampler.cpp": (
         SAMPLER_TARGETS, r"^(PartialSampleSets|Unbiasedness|SamplerContract|Stratified)"),
+    "renderer/samplers/multijitter_sampler.cpp": (
+        SAMPLER_TARGETS, r"^(PartialSampleSets|Unbiasedness|SamplerContract|Multijitter)"),
+    "renderer/samplers/padded_sobol_sampler.cpp": (
+        SAMPLER_TARGETS, r"^(PartialSampleSets|Unbiasedness|SamplerContract|PaddedSobol)"),
 }
 
 # header -> a translation unit that includes it, for the syntax check
