@@ -32,6 +32,28 @@ if(CMAKE_BUILD_TYPE STREQUAL "Release" AND NOT MCRT_SANITIZE AND NOT MCRT_FUZZ)
   endif()
 endif()
 
+# Profile-guided optimization (scripts/build.sh): a build with MCRT_PROFILE_GENERATE writes GCC's
+# profile of its runs there, one with MCRT_PROFILE_USE compiles with it. Each names profiles
+# relative to its own build folder, so the two folders' profiles match. A profile older than
+# an edited source only warns (coverage-mismatch), so a plain rebuild still works.
+set(MCRT_PROFILE_GENERATE "" CACHE PATH "write a GCC profile of this build's runs to this folder")
+set(MCRT_PROFILE_USE "" CACHE PATH "optimize with the GCC profile in this folder")
+if(MCRT_PROFILE_GENERATE)
+  add_compile_options(-fprofile-generate=${MCRT_PROFILE_GENERATE} -fprofile-prefix-path=${CMAKE_BINARY_DIR})
+  add_link_options(-fprofile-generate=${MCRT_PROFILE_GENERATE})
+elseif(MCRT_PROFILE_USE)
+  # partial-training: code the training did not run is optimized as without a profile, not
+  # for size. Test sources have no profile at all.
+  add_compile_options(-fprofile-use=${MCRT_PROFILE_USE} -fprofile-prefix-path=${CMAKE_BINARY_DIR}
+                      -fprofile-partial-training -Wno-missing-profile -Wno-error=coverage-mismatch)
+endif()
+if(MCRT_PROFILE_GENERATE OR MCRT_PROFILE_USE)
+  # With a profile, GCC 12 inlines std::string's copies further at link time and then warns of
+  # reads and writes past them that cannot happen (a string literal pushed into a vector,
+  # nlohmann::json's exception names). The sanitizer build still checks such accesses.
+  add_link_options(-Wno-stringop-overread -Wno-stringop-overflow)
+endif()
+
 find_package(PkgConfig REQUIRED)
 find_package(embree 3 REQUIRED)
 find_package(TinyGLTF REQUIRED)

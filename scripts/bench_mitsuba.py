@@ -32,11 +32,11 @@ Prints markdown tables to stdout, headed by the machine, the date, the versions 
    each, made side by side), the spread that the machine's drifting speed gives one ratio.
 
 Mitsuba is a benchmark-only dependency, not in the project's venv. Install it into a venv of its
-own (Python 3.11), build mcrt-render as shipped (Release), and run from the repository root:
+own (Python 3.11), build mcrt-render as shipped (Release, profile-guided), and run from the
+repository root:
 
     python3 -m venv /tmp/mitsuba-venv && /tmp/mitsuba-venv/bin/pip install mitsuba numpy
-    cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE=Release
-    cmake --build build --target mcrt-render
+    bash scripts/build.sh
     /tmp/mitsuba-venv/bin/python scripts/bench_mitsuba.py            # ~30 min on 2 idle cores
     /tmp/mitsuba-venv/bin/python scripts/bench_mitsuba.py --quick    # a minute: checks the script
 

@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
-# Installs what is missing (Debian packages, the runner's venv), then builds the renderer.
+# Installs what is missing (Debian packages, the runner's venv), then builds the renderer
+# (scripts/build.sh: profile-guided).
 # Idempotent: a second run installs nothing and rebuilds only what changed. Run as root.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -33,5 +34,4 @@ fi
 # The heavy scene (>= 1 M triangles) is generated, not committed.
 [ -f configs/scenes/heavy-1m.glb ] || python3 scripts/generate_scenes.py --heavy
 
-cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE=Release >/dev/null
-cmake --build build
+bash scripts/build.sh
