@@ -5,8 +5,10 @@
 #
 # The profile changes code layout, inlining and branch order, never a result: without
 # -ffast-math GCC keeps IEEE semantics, and scripts/bit_identity.sh finds every image
-# bit-identical to a plain build's. The training runs on one thread, so the profile, and
-# hence the binary, is the same on every run.
+# bit-identical to a plain build's. The training runs on one thread, so its counts are the
+# same on every run in one checkout. A checkout at another path differs only in the code that
+# handles the scene's path string, so it gets a slightly different binary, with the same
+# images.
 #
 # The profile's folder is named by its hash. So when an edit changes the instrumented build,
 # the profile is retrained, and build/ is compiled again with the new one.
