@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Builds the renderer and its tests in build/ with GCC's profile-guided optimization, 4-6 %
+# Builds the renderer and its tests in build/ with GCC's profile-guided optimization, 3-5 %
 # faster renders (docs/performance.md). An instrumented mcrt-render, built in build-pgo/,
 # renders the small training jobs below. build/ is then compiled with their profile.
 #
