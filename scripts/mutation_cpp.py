@@ -62,6 +62,15 @@ TARGETS = {
         SAMPLER_TARGETS, r"^(PartialSampleSets|Unbiasedness|SamplerContract|Multijitter)"),
     "renderer/samplers/padded_sobol_sampler.cpp": (
         SAMPLER_TARGETS, r"^(PartialSampleSets|Unbiasedness|SamplerContract|PaddedSobol)"),
+    "renderer/samplers/sobol_sampler.cpp": (
+        SAMPLER_TARGETS, r"^(PartialSampleSets|Unbiasedness|SamplerContract|SobolSampler|"
+                         r"Discrepancy)\."),
+    "renderer/samplers/owen_scrambling.h": (
+        SAMPLER_TARGETS, r"^(PartialSampleSets|Unbiasedness|SamplerContract|SobolSampler|"
+                         r"PaddedSobol|ZSobol|Discrepancy)"),
+    "renderer/render/shadow_batch.cpp": (
+        RENDER_TARGETS, r"^(PacketsTest|WhiteFurnace|NextEventEstimation|Determinism|"
+                        r"MultiLight)\."),
 }
 
 # header -> a translation unit that includes it, for the syntax check
@@ -69,6 +78,7 @@ INCLUDED_BY = {
     "renderer/render/bsdf.h": "renderer/render/bsdf.cpp",
     "renderer/render/sampling_math.h": "renderer/render/lights.cpp",
     "renderer/render/dimensions.h": "renderer/render/path_tracer.cpp",
+    "renderer/samplers/owen_scrambling.h": "renderer/samplers/sobol_sampler.cpp",
 }
 
 

@@ -118,6 +118,20 @@ TEST_F(PacketsTest, ShadowBatchCountsExactlyTheClearTerms) {
   EXPECT_EQ(batch.visible_sum(10, 10).x, 0.0);
   batch.clear();
   EXPECT_EQ(batch.size(), 0u);
+  // A run after clear() starts on a fresh packet: term i again reads its own segment's
+  // visibility (a lane left over from the last run would shift every term onto its
+  // predecessor's). Here every fourth term is blocked.
+  double expected_second_run = 0.0;
+  for (uint32_t i = 0; i < 21; ++i) {
+    const bool clear = i % 4 != 0;
+    const glm::vec3 to = middle + (clear ? 0.5f : 2.0f) * probes.hits[wall].distance * probes.directions[wall];
+    batch.add(middle, to, glm::vec3(float(i), 0.0f, 0.0f));
+    if (clear) expected_second_run += i;
+  }
+  batch.trace_pending();
+  EXPECT_EQ(batch.visible_sum(0, 21).x, expected_second_run);
+  EXPECT_EQ(batch.visible_sum(4, 5).x, 0.0);  // term 4 alone: blocked
+  EXPECT_EQ(batch.visible_sum(5, 6).x, 5.0);
 }
 
 }  // namespace

@@ -77,5 +77,22 @@ TEST(SobolSampler, PaddedDimensionsAreScrambledCopies) {
   EXPECT_LT(equal, 4);
 }
 
+// get_2d(d) is (get_1d(d), get_1d(d + 1)) at every d, as sobol_sampler.h says. An odd d starts
+// no pair of its own: its two values belong to two pairs, each with its own key, and taking
+// both seeds from d's pair would scramble d + 1 with the seed of d - 1.
+TEST(SobolSampler, TwoDimensionalValueIsTheTwoOneDimensionalValues) {
+  for (SobolRandomization randomization :
+       {SobolRandomization::none, SobolRandomization::xor_shift, SobolRandomization::owen}) {
+    const SobolSampler sampler(randomization, 77);
+    for (uint32_t dimension = 0; dimension < kSobolDimensions + 8; ++dimension) {
+      for (const PixelSample& s : {PixelSample{0, 0, 0}, PixelSample{3, 5, 1}, PixelSample{200, 17, 300}}) {
+        const glm::dvec2 pair = sampler.get_2d(s, dimension);
+        ASSERT_EQ(pair.x, sampler.get_1d(s, dimension)) << "dim " << dimension << " randomization " << int(randomization);
+        ASSERT_EQ(pair.y, sampler.get_1d(s, dimension + 1)) << "dim " << dimension << " randomization " << int(randomization);
+      }
+    }
+  }
+}
+
 }  // namespace
 }  // namespace mcrt
