@@ -68,6 +68,14 @@ TARGETS = {
     "renderer/samplers/owen_scrambling.h": (
         SAMPLER_TARGETS, r"^(PartialSampleSets|Unbiasedness|SamplerContract|SobolSampler|"
                          r"PaddedSobol|ZSobol|Discrepancy)"),
+    "renderer/samplers/halton_sampler.cpp": (
+        SAMPLER_TARGETS, r"^(PartialSampleSets|Unbiasedness|SamplerContract|HaltonSampler|"
+                         r"HammersleySampler|RadicalInverse|Discrepancy)\."),
+    "renderer/samplers/zsobol_sampler.cpp": (
+        SAMPLER_TARGETS, r"^(PartialSampleSets|Unbiasedness|SamplerContract|ZSobolSampler)\."),
+    "renderer/render/ray_offset.h": (
+        RENDER_TARGETS, r"^(RayOffset|Stability|WhiteFurnace|ClosedEnclosure|TinyLight|"
+                        r"NextEventEstimation)\."),
     "renderer/render/shadow_batch.cpp": (
         RENDER_TARGETS, r"^(PacketsTest|WhiteFurnace|NextEventEstimation|Determinism|"
                         r"MultiLight)\."),
@@ -79,6 +87,7 @@ INCLUDED_BY = {
     "renderer/render/sampling_math.h": "renderer/render/lights.cpp",
     "renderer/render/dimensions.h": "renderer/render/path_tracer.cpp",
     "renderer/samplers/owen_scrambling.h": "renderer/samplers/sobol_sampler.cpp",
+    "renderer/render/ray_offset.h": "renderer/render/path_tracer.cpp",
 }
 
 

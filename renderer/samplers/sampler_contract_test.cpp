@@ -49,20 +49,24 @@ TEST(SamplerContract, PureFunctionOfItsInputs) {
   }
 }
 
+// Also past every sampler's table (Sobol's 128 dimensions, Halton's 1024 primes), where the
+// padded dimensions of a randomized sampler must still be keyed by the pixel.
 TEST(SamplerContract, RandomizedSamplersDifferAcrossPixelsAndSeeds) {
   for (const char* spec : kAllSpecs) {
     const auto sampler = sampler_from(spec, 16, 1);
     const auto other_seed = sampler_from(spec, 16, 2);
-    int same_across_pixels = 0, same_across_seeds = 0;
-    for (uint32_t i = 0; i < 16; ++i) {
-      same_across_pixels += sampler->get_2d({0, 0, i}, 0) == sampler->get_2d({1, 0, i}, 0);
-      same_across_seeds += sampler->get_2d({0, 0, i}, 0) == other_seed->get_2d({0, 0, i}, 0);
-    }
-    if (is_deterministic(spec)) {
-      EXPECT_EQ(same_across_pixels, 16) << spec << ": `none` is the raw sequence everywhere";
-    } else {
-      EXPECT_EQ(same_across_pixels, 0) << spec;
-      EXPECT_EQ(same_across_seeds, 0) << spec;
+    for (uint32_t dimension : {0u, 2048u}) {
+      int same_across_pixels = 0, same_across_seeds = 0;
+      for (uint32_t i = 0; i < 16; ++i) {
+        same_across_pixels += sampler->get_2d({0, 0, i}, dimension) == sampler->get_2d({1, 0, i}, dimension);
+        same_across_seeds += sampler->get_2d({0, 0, i}, dimension) == other_seed->get_2d({0, 0, i}, dimension);
+      }
+      if (is_deterministic(spec)) {
+        EXPECT_EQ(same_across_pixels, 16) << spec << " dim " << dimension << ": `none` is the same everywhere";
+      } else {
+        EXPECT_EQ(same_across_pixels, 0) << spec << " dim " << dimension;
+        EXPECT_EQ(same_across_seeds, 0) << spec << " dim " << dimension;
+      }
     }
   }
 }
