@@ -1,25 +1,28 @@
 """Where each renderer's time goes, side by side: Embree's traversal against its own code.
 
 bench_mitsuba.py's paths/s job (256², 64 spp, independent sampler, max_depth 5, NEE + MIS, no
-roulette), 1 thread pinned to the last CPU, rendered by mcrt-render and by Mitsuba 3's llvm
-variant in turn, --rounds times, each process under `perf record -e cpu-clock` (a software
-clock, so it also samples in a VM without hardware counters). A process's CPU seconds are split
-by shared object: Embree (the system's libembree3 for mcrt-render, the one Mitsuba ships for
-Mitsuba) against the renderer's own code (mcrt-render and libm; Mitsuba's JIT-compiled
-kernels). What is not rendering is taken out: mcrt-render's BVH build (its result line's
-bvh_s, all inside Embree) and scene load (load_s, its own code); Mitsuba's Embree counts only
-its traversal symbols (intersect, occluded), and its renders include one warm-up render.
+roulette), at --threads threads (1: pinned to the last CPU), rendered by mcrt-render and by
+Mitsuba 3's llvm variant in turn, --rounds times, each process under `perf record -e
+cpu-clock` (a software clock, so it also samples in a VM without hardware counters). A
+process's CPU seconds are split by shared object: Embree (the system's libembree3 for
+mcrt-render, the one Mitsuba ships for Mitsuba) against the renderer's own code (mcrt-render
+and libm; Mitsuba's JIT-compiled kernels). What is not rendering is taken out: mcrt-render's
+BVH build (its result line's bvh_s, inside Embree, on every thread) and scene load (load_s,
+its own code); Mitsuba's Embree counts only its traversal symbols (intersect, occluded), and
+its renders include one warm-up render.
 
-Per path, each share times the render seconds over the paths rendered. Those compare across
-the two renderers only while the machine keeps one speed: the ranges of the render times say
-whether it did. The ratio of own code to Embree within one process does not depend on that;
-the last line says what it gives where both renderers spend the same Embree time per path.
+Per path, each share times the render's CPU seconds (wall seconds times threads) over the
+paths rendered. Those compare across the two renderers only while the machine keeps one
+speed: the ranges of the render times say whether it did. The ratio of own code to Embree
+within one process does not depend on that; the last line says what it gives where both
+renderers spend the same Embree time per path.
 
 Run from the repository root with Mitsuba's venv (bench_mitsuba.py's docstring installs it);
 needs `perf` on PATH:
 
     /tmp/mitsuba-venv/bin/python scripts/bench_time_split.py --mcrt build/bin/mcrt-render
     /tmp/mitsuba-venv/bin/python scripts/bench_time_split.py --scene configs/scenes/heavy-1m.glb
+    /tmp/mitsuba-venv/bin/python scripts/bench_time_split.py --threads 2
 """
 
 import argparse
@@ -81,20 +84,21 @@ def mcrt_process(args, directory, name):
         "scene": str(args.scene),
         "resolution": [RESOLUTION] * 2,
         "spp": SPP,
-        "threads": 1,
+        "threads": args.threads,
         "sampler": {"type": "independent"},
         "integrator": runs.MCRT_INTEGRATOR,
     }
     job_file = directory / "job.json"
     job_file.write_text(json.dumps(job))
     data = directory / f"{name}.data"
-    out = perf_record(data, [*runs.pinning(1), str(args.mcrt), "render", str(job_file)])
+    out = perf_record(data, [*runs.pinning(args.threads), str(args.mcrt), "render", str(job_file)])
     timings = json.loads(out.strip().splitlines()[-1])["timings"]
     by_dso = seconds_by(data, "dso")
     embree = sum(s for dso, s in by_dso.items() if dso.startswith("libembree3"))
     own = sum(s for dso, s in by_dso.items() if own_code(dso))
     render = timings["render_s"]
-    return render, embree - timings["bvh_s"], own - timings["load_s"], [render], 1
+    build = timings["bvh_s"] * args.threads
+    return render, embree - build, own - timings["load_s"], [render], 1
 
 
 def mitsuba_process(args, directory, name):
@@ -102,7 +106,8 @@ def mitsuba_process(args, directory, name):
     the timed renders' seconds alone in the list."""
     data = directory / f"{name}.data"
     command = [sys.executable, __file__, "--mitsuba-child", "--scene", str(args.scene)]
-    out = perf_record(data, [*runs.pinning(1), *command, "--renders", str(args.renders)])
+    command += ["--renders", str(args.renders), "--threads", str(args.threads)]
+    out = perf_record(data, [*runs.pinning(args.threads), *command])
     by_dso = seconds_by(data, "dso")
     embree_symbols = seconds_by(data, "sym", dsos="libembree3.so")
     traversal = sum(s for sym, s in embree_symbols.items() if re.search("ntersect|ccluded", sym))
@@ -118,7 +123,7 @@ def mitsuba_child(args):
     from bench_mitsuba_scene import make_scene, read_scene
 
     mi.set_variant("llvm_ad_rgb")
-    dr.set_thread_count(1)
+    dr.set_thread_count(args.threads)
     primitives, camera = read_scene(args.scene)
     scene = make_scene(
         primitives,
@@ -132,10 +137,10 @@ def mitsuba_child(args):
         print(runs.mitsuba_render(scene, SPP, seed)[0])
 
 
-def table_row(label, processes):
-    """One renderer's row: seconds per timed render, and the split of all render time."""
+def table_row(label, processes, threads):
+    """One renderer's row: seconds per timed render, and the split of all render CPU time."""
     renders = [seconds for *_, timed, _ in processes for seconds in timed]
-    render_total = sum(p[0] for p in processes)
+    render_total = sum(p[0] for p in processes) * threads
     embree = sum(p[1] for p in processes) / render_total
     own = sum(p[2] for p in processes) / render_total
     microseconds_per_path = (
@@ -162,6 +167,7 @@ def main():
     parser.add_argument(
         "--renders", type=int, default=3, help="timed renders per renderer and round"
     )
+    parser.add_argument("--threads", type=int, default=1, choices=[1, 2])
     parser.add_argument("--mitsuba-child", action="store_true", help=argparse.SUPPRESS)
     args = parser.parse_args()
     if args.mitsuba_child:
@@ -174,17 +180,18 @@ def main():
             mcrt += [mcrt_process(args, directory, f"mcrt-{r}-{i}") for i in range(args.renders)]
             mitsuba.append(mitsuba_process(args, directory, f"mitsuba-{r}"))
     print(
-        f"\n{args.scene.name}, {RESOLUTION}², {SPP} spp, 1 thread pinned; {args.rounds} rounds "
-        f"of {args.renders} renders each ({time.time() - start:.0f} s); shares of render time"
+        f"\n{args.scene.name}, {RESOLUTION}², {SPP} spp, {args.threads} thread(s); "
+        f"{args.rounds} rounds of {args.renders} renders each ({time.time() - start:.0f} s); "
+        "shares of render CPU time (wall seconds times threads)"
     )
     print(
         "| renderer | s per render, median (range) | Embree | own code | own / Embree "
-        "| µs per path: Embree | own code |"
+        "| CPU µs per path: Embree | own code |"
     )
     print("| --- | ---: | ---: | ---: | ---: | ---: | ---: |")
-    mcrt_row, mcrt_ratio, (mcrt_embree, mcrt_own) = table_row("mcrt-render", mcrt)
+    mcrt_row, mcrt_ratio, (mcrt_embree, mcrt_own) = table_row("mcrt-render", mcrt, args.threads)
     mitsuba_row, mitsuba_ratio, (mitsuba_embree, mitsuba_own) = table_row(
-        "Mitsuba llvm_ad_rgb", mitsuba
+        "Mitsuba llvm_ad_rgb", mitsuba, args.threads
     )
     print(mcrt_row)
     print(mitsuba_row)
