@@ -192,18 +192,8 @@ def mitsuba_renderer(variant, scene, label=None):
 
 def mcrt_renderer(args, scene_path, sampler, label="mcrt-render"):
     def render(spp, seed, threads):
-        return runs.mcrt_render(
-            args.mcrt,
-            {
-                "scene": str(scene_path),
-                "resolution": [args.resolution] * 2,
-                "spp": spp,
-                "seed": seed,
-                "threads": threads,
-                "sampler": sampler,
-                "integrator": runs.MCRT_INTEGRATOR,
-            },
-        )
+        job = runs.mcrt_job(scene_path, args.resolution, spp, seed, threads, sampler)
+        return runs.mcrt_render(args.mcrt, job)
 
     return label, render
 

@@ -56,6 +56,19 @@ def pinning(threads):
     return ["taskset", "-c", str(max(os.sched_getaffinity(0)))] if threads == 1 else []
 
 
+def mcrt_job(scene_path, resolution, spp, seed, threads, sampler):
+    """The job of an mcrt-render in these comparisons: MCRT_INTEGRATOR, a square image."""
+    return {
+        "scene": str(scene_path),
+        "resolution": [resolution] * 2,
+        "spp": spp,
+        "seed": seed,
+        "threads": threads,
+        "sampler": sampler,
+        "integrator": MCRT_INTEGRATOR,
+    }
+
+
 def mcrt_run(binary, job):
     """Runs one job; returns its result line, or exits with mcrt-render's own message."""
     result = run_quietly(

@@ -79,17 +79,8 @@ def own_code(dso):
 
 def mcrt_process(args, directory, name):
     """(render seconds, Embree seconds in them, own-code seconds in them, [timed render
-    seconds], renders) of one mcrt-render."""
-    job = {
-        "scene": str(args.scene),
-        "resolution": [RESOLUTION] * 2,
-        "spp": SPP,
-        "threads": args.threads,
-        "sampler": {"type": "independent"},
-        "integrator": runs.MCRT_INTEGRATOR,
-    }
+    seconds], renders) of one mcrt-render of the job in directory/job.json."""
     job_file = directory / "job.json"
-    job_file.write_text(json.dumps(job))
     data = directory / f"{name}.data"
     out = perf_record(data, [*runs.pinning(args.threads), str(args.mcrt), "render", str(job_file)])
     timings = json.loads(out.strip().splitlines()[-1])["timings"]
@@ -176,6 +167,8 @@ def main():
     mcrt, mitsuba = [], []
     with tempfile.TemporaryDirectory() as name:
         directory = Path(name)
+        job = runs.mcrt_job(args.scene, RESOLUTION, SPP, 0, args.threads, {"type": "independent"})
+        (directory / "job.json").write_text(json.dumps(job))
         for r in range(args.rounds):
             mcrt += [mcrt_process(args, directory, f"mcrt-{r}-{i}") for i in range(args.renders)]
             mitsuba.append(mitsuba_process(args, directory, f"mitsuba-{r}"))
