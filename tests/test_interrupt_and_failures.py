@@ -20,7 +20,9 @@ def _done(mcrt) -> int:
 
 
 def test_ctrl_c_ends_with_one_line_and_the_rerun_resumes(mcrt):
-    config = mcrt.write_config(tiny_study(axes={"spp": [64, 128, 256]}, seeds=[0, 1, 2, 3],
+    # 24 jobs: the run must outlast the poll below. With 12 it twice ended, all done, before
+    # the poll saw 2 of them (first pytest runs of fresh clones, 2026-12-22; cause not found).
+    config = mcrt.write_config(tiny_study(axes={"spp": [64, 128, 256, 512]}, seeds=list(range(6)),
                                           base_job=dict(tiny_study()["base_job"],
                                                         resolution=[48, 48])))
     # Its own session, so the SIGINT reaches the renderers too, as a terminal's Ctrl-C does.
@@ -36,13 +38,13 @@ def test_ctrl_c_ends_with_one_line_and_the_rerun_resumes(mcrt):
     assert process.returncode == 130, stderr
     assert "Traceback" not in stderr and "KeyboardInterrupt" not in stderr, stderr
     last = stderr.strip().splitlines()[-1]
-    match = re.fullmatch(r"interrupted: (\d+) of 12 done; rerun to resume", last)
+    match = re.fullmatch(r"interrupted: (\d+) of 24 done; rerun to resume", last)
     assert match, stderr
     done = int(match.group(1))
-    assert 2 <= done < 12
+    assert 2 <= done < 24
     assert done == _done(mcrt)
     mcrt.run("run", config, "--no-plots", "--no-html")
-    assert _done(mcrt) == 12
+    assert _done(mcrt) == 24
 
 
 def test_a_failed_reference_chunk_is_named_with_its_reason_and_the_retry_hint(mcrt, renderer,
