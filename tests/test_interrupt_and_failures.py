@@ -8,6 +8,7 @@ import sqlite3
 import stat
 import subprocess
 import time
+from pathlib import Path
 
 from conftest import tiny_study
 
@@ -19,47 +20,59 @@ def _done(mcrt) -> int:
         return 0
 
 
-def test_ctrl_c_ends_with_one_line_and_the_rerun_resumes(mcrt):
-    # 24 jobs: the run must outlast the poll below. With 12 it twice ended, all done, before
-    # the poll saw 2 of them (first pytest runs of fresh clones, 2026-12-22; cause not found).
-    config = mcrt.write_config(tiny_study(axes={"spp": [64, 128, 256, 512]}, seeds=list(range(6)),
-                                          base_job=dict(tiny_study()["base_job"],
-                                                        resolution=[48, 48])))
+def _wrapper(tmp_path: Path, renderer: Path, name: str, before_render: str) -> Path:
+    """A renderer that runs the shell lines `before_render` in the job's folder first."""
+    wrapper = tmp_path / name
+    wrapper.write_text(f"#!/bin/sh\n{before_render}\nexec {renderer} \"$@\"\n")
+    wrapper.chmod(wrapper.stat().st_mode | stat.S_IEXEC)
+    return wrapper
+
+
+def test_ctrl_c_ends_with_one_line_and_the_rerun_resumes(mcrt, renderer, tmp_path):
+    # The first two study renders run; every later one hangs, deaf to SIGINT, as a renderer
+    # started just after the Ctrl-C would be: the runner must kill those itself. And the run
+    # is interrupted with exactly 2 of 6 done however fast the machine is (a run of 12 fast
+    # jobs once ended, all done, before a poll saw 2).
+    slots = tmp_path / "slots"
+    slots.mkdir()
+    wrapper = _wrapper(tmp_path, renderer, "two-then-hang", f"""
+if [ -f job.json ] && grep -q '"seed": [0-2][,}}]' job.json \\
+   && grep -q '"resolution": \\[16, 16\\]' job.json; then
+  mkdir {slots}/1 2>/dev/null || mkdir {slots}/2 2>/dev/null || {{ trap '' INT; exec sleep 600; }}
+fi""")
+    config = mcrt.write_config(tiny_study(axes={"spp": [4, 16]}, seeds=[0, 1, 2]))
     # Its own session, so the SIGINT reaches the renderers too, as a terminal's Ctrl-C does.
     process = subprocess.Popen(mcrt.command("run", config, "--jobs", "2", "--no-plots",
                                             "--no-html"), stdout=subprocess.PIPE,
-                               stderr=subprocess.PIPE, text=True, env=mcrt.environment(),
-                               start_new_session=True)
+                               stderr=subprocess.PIPE, text=True,
+                               env=mcrt.environment(wrapper), start_new_session=True)
     deadline = time.monotonic() + 120
     while time.monotonic() < deadline and process.poll() is None and _done(mcrt) < 2:
         time.sleep(0.05)
+    assert process.poll() is None, process.communicate()
     os.killpg(process.pid, signal.SIGINT)
     _, stderr = process.communicate(timeout=60)
     assert process.returncode == 130, stderr
     assert "Traceback" not in stderr and "KeyboardInterrupt" not in stderr, stderr
-    last = stderr.strip().splitlines()[-1]
-    match = re.fullmatch(r"interrupted: (\d+) of 24 done; rerun to resume", last)
-    assert match, stderr
-    done = int(match.group(1))
-    assert 2 <= done < 24
-    assert done == _done(mcrt)
+    assert stderr.strip().splitlines()[-1] == "interrupted: 2 of 6 done; rerun to resume", stderr
+    finished = mcrt.rows("SELECT id, updated_at FROM jobs WHERE kind = 'study' "
+                         "AND status = 'done'")
     mcrt.run("run", config, "--no-plots", "--no-html")
-    assert _done(mcrt) == 24
+    assert _done(mcrt) == 6
+    placeholders = ", ".join("?" * len(finished))
+    assert mcrt.rows(f"SELECT id, updated_at FROM jobs WHERE id IN ({placeholders})",
+                     [job_id for job_id, _ in finished]) == finished   # not rendered again
 
 
 def test_a_failed_reference_chunk_is_named_with_its_reason_and_the_retry_hint(mcrt, renderer,
                                                                              tmp_path):
     # The first reference chunk (seed 1000000) fails, but not its 1x1 check render.
-    wrapper = tmp_path / "chunk-fails"
-    wrapper.write_text(f"""#!/bin/sh
-if [ -f job.json ] && grep -q '"seed": 1000000[,}}]' job.json \\
+    wrapper = _wrapper(tmp_path, renderer, "chunk-fails", """
+if [ -f job.json ] && grep -q '"seed": 1000000[,}]' job.json \\
    && grep -q '"resolution": \\[16, 16\\]' job.json; then
   echo "simulated disk error" >&2
   exit 3
-fi
-exec {renderer} "$@"
-""")
-    wrapper.chmod(wrapper.stat().st_mode | stat.S_IEXEC)
+fi""")
     config = mcrt.write_config(tiny_study(axes={"spp": [1]}, seeds=[0]))
     failed = mcrt.run("run", config, "--no-plots", "--no-html", renderer=wrapper, check=False)
     assert failed.returncode == 1

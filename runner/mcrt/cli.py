@@ -166,6 +166,7 @@ def command_run(args: argparse.Namespace) -> int:
     from .executors import make_executor
     from .report import FORMATS, build_report, format_verdict
     from .study_run import RunOptions, StudyRunner, write_plan
+    from .worker import stop_running_renders
 
     plan, renderer = _load_plan(args)
     store = _open_store(args)
@@ -184,6 +185,7 @@ def command_run(args: argparse.Namespace) -> int:
     except KeyboardInterrupt:
         # Every finished job is recorded; the ones in hand are claimed by a process that is
         # gone, so the rerun takes them at once.
+        stop_running_renders()
         counts = store.study_status_counts(plan.study.name)
         print(f"\ninterrupted: {counts.get('done', 0)} of {sum(counts.values())} done; rerun to "
               f"resume", file=sys.stderr)
@@ -441,7 +443,9 @@ def main(argv: Sequence[str] | None = None) -> int:
     except ResultsUnwritable as error:   # a full or read-only results folder: nothing is lost
         print(f"mcrt: {error}", file=sys.stderr)
         return 1
-    except KeyboardInterrupt:   # Ctrl-C before a run started (planning, checking, a report)
+    except KeyboardInterrupt:   # Ctrl-C outside a run's loop (planning, checking, costs, a report)
+        from .worker import stop_running_renders
+        stop_running_renders()
         print("\nmcrt: interrupted", file=sys.stderr)
         return EXIT_INTERRUPTED
     except BrokenPipeError:

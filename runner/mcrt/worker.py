@@ -12,6 +12,7 @@ import signal
 import subprocess
 import sys
 import tempfile
+import threading
 import time
 from collections.abc import Callable
 from dataclasses import dataclass
@@ -160,13 +161,58 @@ def run_render_task(task: RenderTask) -> RenderOutcome:
                              task.timeout_s)
 
 
+class RendersStopped(Exception):
+    """A renderer was not started: the run was interrupted (stop_running_renders)."""
+
+
+class _RunningRenders:
+    """The renderer processes this process has in flight. A Ctrl-C reaches the renderers
+    through the process group, but not one started just after it (its thread was between
+    picking the job and the fork), nor one that outlives SIGINT; the pool's threads are joined
+    at exit, so either would keep an interrupted run waiting until that render ends."""
+
+    def __init__(self) -> None:
+        self._lock = threading.Lock()
+        self._processes: set[subprocess.Popen[str]] = set()
+        self._stopped = False
+
+    def start(self, command: list[str], cwd: str | os.PathLike[str] | None
+              ) -> subprocess.Popen[str]:
+        with self._lock:   # so that no start slips between stop()'s flag and its kills
+            if self._stopped:
+                raise RendersStopped(f"{command[0]} not started: the run was interrupted")
+            process = subprocess.Popen(command, cwd=cwd, stdout=subprocess.PIPE,
+                                       stderr=subprocess.PIPE, text=True, errors="replace",
+                                       preexec_fn=_die_with_parent(os.getpid()))
+            self._processes.add(process)
+            return process
+
+    def finished(self, process: subprocess.Popen[str]) -> None:
+        with self._lock:
+            self._processes.discard(process)
+
+    def stop(self) -> None:
+        with self._lock:
+            self._stopped = True
+            for process in self._processes:
+                _kill_tree(process)
+
+
+_RUNNING = _RunningRenders()
+
+
+def stop_running_renders() -> None:
+    """Kills this process's renderers in flight and refuses to start more (an interrupted
+    run); their jobs stay claimed by a process that is about to be gone, so a rerun takes
+    them at once."""
+    _RUNNING.stop()
+
+
 def run_command(command: list[str], cwd: str | os.PathLike[str] | None, timeout_s: float | None
                 ) -> tuple[int | None, str, str, float]:
     """(exit code, stdout, stderr, wall seconds) of one renderer run; exit code None when it
     was killed at the timeout."""
-    process = subprocess.Popen(command, cwd=cwd, stdout=subprocess.PIPE, stderr=subprocess.PIPE,
-                               text=True, errors="replace",
-                               preexec_fn=_die_with_parent(os.getpid()))
+    process = _RUNNING.start(command, cwd)
     started = time.monotonic()   # the fork is not the job's: its cost varies with load
     try:
         stdout, stderr = process.communicate(timeout=timeout_s)
@@ -176,6 +222,8 @@ def run_command(command: list[str], cwd: str | os.PathLike[str] | None, timeout_
         stdout, stderr = process.communicate()
         exit_code = None
         stderr += f"\nmcrt: killed after the {timeout_s} s timeout"
+    finally:
+        _RUNNING.finished(process)
     return exit_code, stdout, stderr, time.monotonic() - started
 
 
