@@ -10,6 +10,7 @@ import subprocess
 import time
 from pathlib import Path
 
+import pytest
 from conftest import tiny_study
 
 
@@ -42,16 +43,22 @@ if [ -f job.json ] && grep -q '"seed": [0-2][,}}]' job.json \\
 fi""")
     config = mcrt.write_config(tiny_study(axes={"spp": [4, 16]}, seeds=[0, 1, 2]))
     # Its own session, so the SIGINT reaches the renderers too, as a terminal's Ctrl-C does.
+    # PYTHONFAULTHANDLER: should it hang, SIGABRT prints every thread's stack.
     process = subprocess.Popen(mcrt.command("run", config, "--jobs", "2", "--no-plots",
                                             "--no-html"), stdout=subprocess.PIPE,
                                stderr=subprocess.PIPE, text=True,
-                               env=mcrt.environment(wrapper), start_new_session=True)
+                               env=dict(mcrt.environment(wrapper), PYTHONFAULTHANDLER="1"),
+                               start_new_session=True)
     deadline = time.monotonic() + 120
     while time.monotonic() < deadline and process.poll() is None and _done(mcrt) < 2:
         time.sleep(0.05)
     assert process.poll() is None, process.communicate()
     os.killpg(process.pid, signal.SIGINT)
-    _, stderr = process.communicate(timeout=60)
+    try:
+        _, stderr = process.communicate(timeout=60)
+    except subprocess.TimeoutExpired:
+        os.kill(process.pid, signal.SIGABRT)
+        pytest.fail(f"mcrt run still running 60 s after the SIGINT:\n{process.communicate()[1]}")
     assert process.returncode == 130, stderr
     assert "Traceback" not in stderr and "KeyboardInterrupt" not in stderr, stderr
     assert stderr.strip().splitlines()[-1] == "interrupted: 2 of 6 done; rerun to resume", stderr
