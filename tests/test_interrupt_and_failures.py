@@ -29,11 +29,19 @@ def _wrapper(tmp_path: Path, renderer: Path, name: str, before_render: str) -> P
     return wrapper
 
 
+def _sigint_as_at_a_terminal() -> None:
+    """preexec_fn: SIGINT back to its default. A shell without job control starts a command
+    run with `&` with SIGINT ignored, and an ignored signal stays ignored in every process
+    below it (Python then installs no KeyboardInterrupt), so a test suite started that way,
+    `bash scripts/test.sh &` in a script, ran this test against a runner deaf to its SIGINT:
+    the cause of its failures in fresh clones (2026-12-22; reproduced under `trap '' INT`)."""
+    signal.signal(signal.SIGINT, signal.SIG_DFL)
+
+
 def test_ctrl_c_ends_with_one_line_and_the_rerun_resumes(mcrt, renderer, tmp_path):
     # The first two study renders run; every later one hangs, deaf to SIGINT, as a renderer
     # started just after the Ctrl-C would be: the runner must kill those itself. And the run
-    # is interrupted with exactly 2 of 6 done however fast the machine is (a run of 12 fast
-    # jobs once ended, all done, before a poll saw 2).
+    # is interrupted with exactly 2 of 6 done however fast the machine is.
     slots = tmp_path / "slots"
     slots.mkdir()
     wrapper = _wrapper(tmp_path, renderer, "two-then-hang", f"""
@@ -48,7 +56,7 @@ fi""")
                                             "--no-html"), stdout=subprocess.PIPE,
                                stderr=subprocess.PIPE, text=True,
                                env=dict(mcrt.environment(wrapper), PYTHONFAULTHANDLER="1"),
-                               start_new_session=True)
+                               start_new_session=True, preexec_fn=_sigint_as_at_a_terminal)
     deadline = time.monotonic() + 120
     while time.monotonic() < deadline and process.poll() is None and _done(mcrt) < 2:
         time.sleep(0.05)

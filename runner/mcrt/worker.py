@@ -14,7 +14,7 @@ import sys
 import tempfile
 import threading
 import time
-from collections.abc import Callable
+from collections.abc import Callable, Iterable
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -109,17 +109,19 @@ def last_json_line(stdout: str) -> JsonObject | None:
     return None
 
 
-def _die_with_parent(parent_pid: int) -> Callable[[], None] | None:
+def _child_setup(parent_pid: int, signal_mask: Iterable[int]) -> Callable[[], None]:
     """preexec_fn: the kernel SIGKILLs the renderer when the thread that started it ends, so a
-    SIGKILLed runner leaves no renderer burning a core (Linux; elsewhere a no-op)."""
+    SIGKILLed runner leaves no renderer burning a core (Linux; elsewhere not arranged). Last,
+    the signal mask of the runner's thread comes back: the fork was made with SIGINT blocked
+    (_RunningRenders.start), and a SIGINT pending since is delivered here, before the exec."""
     libc = _LIBC
-    if libc is None:
-        return None
 
     def arrange() -> None:
-        libc.prctl(PR_SET_DEATHSIG, signal.SIGKILL, 0, 0, 0)
-        if os.getppid() != parent_pid:   # the runner died before prctl took effect
-            os._exit(1)
+        if libc is not None:
+            libc.prctl(PR_SET_DEATHSIG, signal.SIGKILL, 0, 0, 0)
+            if os.getppid() != parent_pid:   # the runner died before prctl took effect
+                os._exit(1)
+        signal.pthread_sigmask(signal.SIG_SETMASK, signal_mask)
     return arrange
 
 
@@ -181,9 +183,17 @@ class _RunningRenders:
         with self._lock:   # so that no start slips between stop()'s flag and its kills
             if self._stopped:
                 raise RendersStopped(f"{command[0]} not started: the run was interrupted")
-            process = subprocess.Popen(command, cwd=cwd, stdout=subprocess.PIPE,
-                                       stderr=subprocess.PIPE, text=True, errors="replace",
-                                       preexec_fn=_die_with_parent(os.getpid()))
+            # The child runs Python between fork and exec (the at-fork hooks, preexec_fn). A
+            # Ctrl-C landing there printed a KeyboardInterrupt traceback from the child, and
+            # its renderer then missed the Ctrl-C. Blocked, it waits for _child_setup, where
+            # it ends the child quietly (Popen raises SubprocessError here).
+            mask = signal.pthread_sigmask(signal.SIG_BLOCK, {signal.SIGINT})
+            try:
+                process = subprocess.Popen(command, cwd=cwd, stdout=subprocess.PIPE,
+                                           stderr=subprocess.PIPE, text=True, errors="replace",
+                                           preexec_fn=_child_setup(os.getpid(), mask))
+            finally:
+                signal.pthread_sigmask(signal.SIG_SETMASK, mask)
             self._processes.add(process)
             return process
 
