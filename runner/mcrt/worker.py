@@ -185,8 +185,8 @@ class _RunningRenders:
                 raise RendersStopped(f"{command[0]} not started: the run was interrupted")
             # The child runs Python between fork and exec (the at-fork hooks, preexec_fn). A
             # Ctrl-C landing there printed a KeyboardInterrupt traceback from the child, and
-            # its renderer then missed the Ctrl-C. Blocked, it waits for _child_setup, where
-            # it ends the child quietly (Popen raises SubprocessError here).
+            # its renderer then missed the Ctrl-C. Blocked, the SIGINT waits for the end of
+            # _child_setup, where it ends the child quietly (Popen then raises SubprocessError).
             mask = signal.pthread_sigmask(signal.SIG_BLOCK, {signal.SIGINT})
             try:
                 process = subprocess.Popen(command, cwd=cwd, stdout=subprocess.PIPE,
