@@ -19,11 +19,10 @@ Run from the repository root with Mitsuba's venv (bench_mitsuba.py's docstring i
 import argparse
 import resource
 import statistics
-import sys
 from pathlib import Path
 
 import bench_mitsuba_runs as runs
-from bench_time_split import RESOLUTION, SPP
+from bench_time_split import RESOLUTION, SPP, mitsuba_child_command
 
 PATHS = RESOLUTION**2 * SPP
 
@@ -44,10 +43,7 @@ def mcrt_seconds(binary, scene, threads, seed):
 
 def mitsuba_seconds(scene, threads, renders):
     """The median wall seconds of a Mitsuba process's timed renders."""
-    child = Path(__file__).with_name("bench_time_split.py")
-    command = [sys.executable, str(child), "--mitsuba-child", "--scene", str(scene)]
-    command += ["--renders", str(renders), "--threads", str(threads)]
-    result = runs.run_quietly([*runs.pinning(threads), *command])
+    result = runs.run_quietly(mitsuba_child_command(scene, renders, threads))
     if result.returncode != 0:
         raise SystemExit(f"bench_scaling: Mitsuba failed: {result.stderr.strip()}")
     _warm_up, *timed = (float(s) for s in result.stdout.split())

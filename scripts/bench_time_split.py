@@ -96,15 +96,21 @@ def mitsuba_process(args, directory, name):
     """The same for one Mitsuba process: the split over all its renders, the warm-up included;
     the timed renders' seconds alone in the list."""
     data = directory / f"{name}.data"
-    command = [sys.executable, __file__, "--mitsuba-child", "--scene", str(args.scene)]
-    command += ["--renders", str(args.renders), "--threads", str(args.threads)]
-    out = perf_record(data, [*runs.pinning(args.threads), *command])
+    out = perf_record(data, mitsuba_child_command(args.scene, args.renders, args.threads))
     by_dso = seconds_by(data, "dso")
     embree_symbols = seconds_by(data, "sym", dsos="libembree3.so")
     traversal = sum(s for sym, s in embree_symbols.items() if re.search("ntersect|ccluded", sym))
     own = sum(s for dso, s in by_dso.items() if own_code(dso))
     warm_up, *timed = (float(s) for s in out.split())
     return warm_up + sum(timed), traversal, own, timed, len(timed) + 1
+
+
+def mitsuba_child_command(scene, renders, threads):
+    """The command of a Mitsuba process that prints the seconds of a warm-up render and of
+    `renders` more (mitsuba_child), pinned to one CPU at 1 thread."""
+    command = [sys.executable, __file__, "--mitsuba-child", "--scene", str(scene)]
+    command += ["--renders", str(renders), "--threads", str(threads)]
+    return [*runs.pinning(threads), *command]
 
 
 def mitsuba_child(args):
