@@ -25,8 +25,8 @@ from .scene_bundle import SceneBundle, load_scene_bundle
 # expectations, slope_range and reading are the verdict's (runner/mcrt/verdict.py, docs/studies.md).
 STUDY_KEYS = {"name", "claim", "base_job", "axes", "variants", "seeds", "reference", "algorithm",
               "expectations", "slope_range", "reading", "metric", "allow_unlit", "baseline",
-              "cost"}
-REFERENCE_KEYS = {"spp", "sampler", "chunks", "seed_base", "scene"}
+              "cost", "confidence"}
+REFERENCE_KEYS = {"spp", "sampler", "chunks", "seed_base", "scene", "max_noise_fraction"}
 COST_KEYS = {"spp", "repeats", "cpu"}
 DEFAULT_COST_REPEATS = 5
 # Job keys the runner sets on every job itself; a config may not set them.
@@ -59,15 +59,18 @@ RANKING_METRICS = ("rmse", "rmse_masked", "rmse_display", "rel_mse")
 DEFAULT_RANKING_METRIC = "rmse_masked"
 # What an expectation may compare: the per-seed metrics and two of every cell.
 EXPECTATION_METRICS = [*METRICS, "render_s", "efficiency"]
-EXPECTATION_TYPES = {"slope": {"algorithm", "within"},
+EXPECTATION_TYPES = {"slope": {"algorithm"},
                      "compare": {"algorithm", "is", "than"},
                      "equal_time": {"algorithm", "is", "than"},
                      "best": {"algorithm"},
                      "unbiased": {"algorithms", "within_se"}}
 EXPECTATION_OPTIONAL = {"why", "spp", "among", "scene"}   # scene: one scene of a suite
+# A slope's claim: a band [low, high], or one bound (an upper bound on the exponent of an error
+# such as Eq. 15.7's, which a faster rate must not fail).
+SLOPE_BOUNDS = ("within", "at_most", "at_least")
 # An expectation without `metric` is judged by the study's (its ranking metric, or that
 # metric's noise-corrected form for fits).
-EXPECTATION_OPTIONAL_BY_TYPE = {"slope": {"metric"}, "equal_time": {"metric"},
+EXPECTATION_OPTIONAL_BY_TYPE = {"slope": {"metric", *SLOPE_BOUNDS}, "equal_time": {"metric"},
                                 "compare": {"metric"}, "best": {"metric"},
                                 "unbiased": {"max_bias_percent", "power"}}
 
@@ -101,11 +104,8 @@ def expectation_errors(expectations: Json, labels: list[str] | None) -> list[str
                    | EXPECTATION_OPTIONAL_BY_TYPE.get(kind, set()) | {"type"})
         for key in sorted(set(expectation) - allowed):
             errors.append(f"{where}.{key}: unknown key for type {quote(kind)}")
-        within = expectation.get("within")
-        if kind == "slope" and not (isinstance(within, list) and len(within) == 2 and all(
-                isinstance(v, int | float) for v in within) and within[0] < within[1]):
-            errors.append(f"{where}.within: expected [low, high] with low < high, got "
-                          f"{quote(within)}")
+        if kind == "slope":
+            errors += _slope_bound_errors(expectation, where)
         if "metric" in expectation and expectation["metric"] not in [
                 *EXPECTATION_METRICS, "equal_time_rmse"]:
             errors.append(f"{where}.metric: expected one of {', '.join(EXPECTATION_METRICS)}"
@@ -135,6 +135,41 @@ def expectation_errors(expectations: Json, labels: list[str] | None) -> list[str
             if isinstance(pattern, str) and not fnmatch.filter(labels, pattern):
                 errors.append(f"{where}.algorithms: {quote(pattern)} matches no algorithm")
     return errors
+
+
+def _slope_bound_errors(expectation: JsonObject, where: str) -> list[str]:
+    bounds = [key for key in SLOPE_BOUNDS if key in expectation]
+    if len(bounds) != 1:
+        return [f"{where}: expected exactly one of within, at_most, at_least, got "
+                f"{', '.join(bounds) or 'none'}"]
+    value = expectation[bounds[0]]
+    if bounds[0] != "within":
+        return [] if _is_number_in(value, -math.inf, math.inf) else [
+            f"{where}.{bounds[0]}: expected a number, got {quote(value)}"]
+    if not (isinstance(value, list) and len(value) == 2 and all(
+            isinstance(v, int | float) for v in value) and value[0] < value[1]):
+        return [f"{where}.within: expected [low, high] with low < high, got {quote(value)}"]
+    return []
+
+
+def seed_looks(seeds: Json) -> list[int]:
+    """How many seeds each look at a study's results has: a list of seeds is one look; a range
+    {"min": a, "max": b} looks at a, 2a, 4a, ... and b (docs/studies.md, "Seeds sized to
+    settle"). The verdict's error rate is split evenly over the looks."""
+    if isinstance(seeds, dict) and _is_int(seeds.get("min")) and _is_int(seeds.get("max")):
+        counts, count = [], max(int(seeds["min"]), 2)
+        while count < seeds["max"]:
+            counts.append(count)
+            count *= 2
+        return counts + [int(seeds["max"])]
+    return [len(seeds) if isinstance(seeds, list) else 0]
+
+
+def confidence_errors(value: Json) -> list[str]:
+    if value is None or _is_number_in(value, 0.5, 1.0):
+        return []
+    return [f"confidence: expected a probability between 0.5 and 1, such as 0.95, got "
+            f"{quote(value)}"]
 
 
 def _is_number_in(value: Json, low: float, high: float) -> bool:
@@ -353,6 +388,9 @@ def _check_reference(reference: Json, config_path: Path, scenes: dict[str, Scene
     if not (_is_int(seed_base) and seed_base >= 1):
         errors.append(f"reference.seed_base: expected an integer >= 1, got {_describe(seed_base)}")
         seed_base = DEFAULT_SEED_BASE
+    if not _is_number_in(reference.get("max_noise_fraction", 0.5), 0.0, 1.0):
+        errors.append(f"reference.max_noise_fraction: expected a fraction between 0 and 1 of "
+                      f"the smallest MSE, got {_describe(reference['max_noise_fraction'])}")
     scene = reference.get("scene")
     if scene is not None:
         bundles = check_scenes([("reference.scene", scene)], config_path, errors)
@@ -467,7 +505,7 @@ def _check_common(raw: JsonObject, keys: set[str], errors: list[str]) -> None:
     if not (isinstance(claim, str) and claim.strip()):
         errors.append("claim: expected the chapter's claim this study tests, as text")
     errors += expectation_errors(raw.get("expectations"), None) + slope_range_errors(
-        raw.get("slope_range"))
+        raw.get("slope_range")) + confidence_errors(raw.get("confidence"))
 
 
 def parse_study(raw: JsonObject, config_path: Path) -> Study:

@@ -13,7 +13,7 @@ import re
 import sqlite3
 import statistics
 from collections import defaultdict
-from collections.abc import Iterable, Sequence
+from collections.abc import Collection, Iterable, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -28,10 +28,14 @@ from .store import Store
 DEFAULT_METRIC = "rmse"
 # A metric's form with the reference's noise removed, used for fits when the study has it.
 NOISE_CORRECTED = {"rmse": "corrected_rmse", "rmse_masked": "corrected_rmse_masked"}
-# The reference's noise is "well below" a measured MSE when it is under this fraction of it.
-REFERENCE_NOISE_FRACTION = 0.1
-# Equal-time comparisons read each algorithm's fitted line at this many log-spaced times.
-EQUAL_TIME_POINTS = 5
+# The reference's noise is "well below" a measured MSE when it is under this fraction of it
+# (a config's `reference.max_noise_fraction` overrides it).
+REFERENCE_NOISE_FRACTION = 0.05
+# Equal-time comparisons read each algorithm's fitted line at this many log-spaced times: the
+# two ends of the common range and its middle (each is a test of the verdict's family).
+EQUAL_TIME_POINTS = 3
+# Bootstrap resamples of a cost's timings, for the spread of its fastest repeat.
+COST_BOOTSTRAP = 2000
 
 
 @dataclass(frozen=True)
@@ -40,6 +44,7 @@ class Reference:
     noise_variance: float   # v: the reference's own per-pixel variance (from its chunks)
     pixels: int
     image_mean: float       # the reference's mean over pixels and channels (NaN: unreadable)
+    noise_variance_masked: float | None = None   # v over the pixels the emitter mask keeps
 
     @property
     def level_variance(self) -> float:
@@ -89,6 +94,16 @@ class Cost:
     low_s: float            # the fastest repeat: the cost, what equal time uses
     high_s: float
     cpu: int
+    timings: tuple[float, ...] = ()   # every repeat's render_s
+
+    def log_variance(self) -> float:
+        """The variance of log(fastest repeat), by a fixed-seed bootstrap over the repeats:
+        the cost's share of an equal-time or efficiency ratio's error."""
+        if len(self.timings) < 2:
+            return 0.0
+        rng = np.random.default_rng(0)
+        draws = rng.choice(np.array(self.timings), size=(COST_BOOTSTRAP, len(self.timings)))
+        return float(np.var(np.log(draws.min(axis=1))))
 
     def at(self, spp: int) -> float:
         """A job's cost at another spp: render_s (no scene load or BVH build) grows in
@@ -179,6 +194,13 @@ class Measurements:
 
     def series(self, algorithm: str) -> list[Cell]:
         return sorted((c for c in self.cells if c.algorithm == algorithm), key=lambda c: c.spp)
+
+    def time_line_of(self, algorithm: str, metric: str, spp_filter: Collection[int] | None
+                     ) -> "Line | None":
+        """The fitted metric-vs-time line, or one refitted over the listed spp only."""
+        if spp_filter is None:
+            return self.time_lines.get((algorithm, metric))
+        return time_line([c for c in self.series(algorithm) if c.spp in spp_filter], metric)
 
     def restricted(self, algorithms: list[str], study: str, claim: str) -> "Measurements":
         """The same measurements for some algorithms only (one integrand of an integration
@@ -305,6 +327,60 @@ def aggregate(study: str, claim: str, seed_results: list[SeedResult], metric: st
     return measurements
 
 
+def seed_values(m: Measurements, algorithm: str, spp: int, metric: str) -> dict[int, float]:
+    """seed -> one algorithm's metric at one spp; render_s is the job's time, efficiency
+    1 / (ranking metric² x the cell's time), the per-seed form of the cell's efficiency."""
+    cell = next((c for c in m.cells if c.algorithm == algorithm and c.spp == spp), None)
+    values = {}
+    for r in m.seed_results:
+        if r.algorithm != algorithm or r.spp != spp:
+            continue
+        if metric == "render_s":
+            values[r.seed] = r.render_s
+        elif metric == "efficiency":
+            error = r.metrics.get(m.metric)
+            if error is not None and error > 0 and cell is not None and cell.time_s > 0:
+                values[r.seed] = 1.0 / (error * error * cell.time_s)
+        elif r.metrics.get(metric) is not None:
+            values[r.seed] = r.metrics[metric]
+    return values
+
+
+def seed_logs_at_times(m: Measurements, algorithm: str, metric: str, times: Sequence[float],
+                       spp_filter: Collection[int] | None) -> dict[int, list[float]]:
+    """seed -> log of the metric at each time, from that seed's own line (log metric on log of
+    the cells' times, over its spp): a seed's errors are nested across spp, the seeds are
+    independent, so the spread of these logs over seeds is an honest error of the line's."""
+    time_of = {c.spp: c.time_s for c in m.series(algorithm)}
+    by_seed = defaultdict(list)
+    for r in m.seed_results:
+        if (r.algorithm == algorithm and r.metrics.get(metric) is not None and r.spp in time_of
+                and (spp_filter is None or r.spp in spp_filter)):
+            by_seed[r.seed].append((time_of[r.spp], r.metrics[metric]))
+    logs = {}
+    for seed, pairs in by_seed.items():
+        fit = log_log_fit([t for t, _ in pairs], [y for _, y in pairs])
+        if fit:
+            logs[seed] = [fit[1] + fit[0] * math.log(t) for t in times]
+    return logs
+
+
+def log_time_variance(m: Measurements, algorithm: str) -> float:
+    """The variance of the log of an algorithm's time, which every seed shares: its measured
+    cost's (bootstrap of the fastest repeat), else the mean over its cells of the squared
+    relative standard error of their render times."""
+    cost = m.costs.get(algorithm)
+    if cost is not None:
+        return cost.log_variance()
+    relative = []
+    for cell in m.series(algorithm):
+        times = [r.render_s for r in m.seed_results
+                 if r.algorithm == algorithm and r.spp == cell.spp]
+        if len(times) > 1 and statistics.fmean(times) > 0:
+            relative.append(statistics.variance(times) / len(times) / statistics.fmean(times) ** 2)
+    return statistics.fmean(relative) if relative else 0.0
+
+
 def common_times(lines: list[Line]) -> tuple[list[float], bool]:
     """Log-spaced times inside every line's measured time range; when the ranges do not
     overlap, across their union instead (then the comparison extrapolates: flagged True)."""
@@ -347,23 +423,39 @@ def _references(rows: Iterable[sqlite3.Row]) -> dict[str, Reference]:
         except (OSError, ValueError):
             image_mean = math.nan   # a missing reference file: the bias cannot be scaled
         references[path] = Reference(path, row["reference_noise_variance"] or 0.0,
-                                     row["pixels"], image_mean)
+                                     row["pixels"], image_mean,
+                                     row["reference_noise_variance_masked"])
     return references
 
 
-def _noise_warnings(results: list[SeedResult]) -> list[str]:
-    smallest_mse: dict[Reference, float] = {}
+def noise_fractions(results: list[SeedResult], metric: str) -> dict[Reference, tuple[float, float]]:
+    """reference -> (its own noise on the ranking metric, the smallest MSE of that metric
+    measured against it): the masked noise for a masked metric, the whole image's else."""
+    base = metric.removeprefix("corrected_")
+    smallest: dict[Reference, float] = {}
     for r in results:
-        if r.reference is not None and r.metrics.get("rmse") is not None:
-            smallest_mse[r.reference] = min(smallest_mse.get(r.reference, math.inf),
-                                            r.metrics["rmse"] ** 2)
+        if r.reference is not None and r.metrics.get(base) is not None:
+            smallest[r.reference] = min(smallest.get(r.reference, math.inf), r.metrics[base] ** 2)
+    found = {}
+    for reference, mse in smallest.items():
+        noise = (reference.noise_variance_masked if base.endswith("_masked")
+                 else reference.noise_variance)
+        if noise is not None:
+            found[reference] = (noise, mse)
+    return found
+
+
+def _noise_warnings(results: list[SeedResult], metric: str, fraction: float) -> list[str]:
     warnings = []
-    for reference, mse in sorted(smallest_mse.items(), key=lambda item: item[0].path):
-        noise = reference.noise_variance
-        if noise > REFERENCE_NOISE_FRACTION * mse:
-            warnings.append(f"reference {reference.path}: its own variance {noise:.3g} is not "
-                            f"well below the smallest measured MSE {mse:.3g} (ratio "
-                            f"{noise / mse:.2f}); raise reference.spp")
+    found = noise_fractions(results, metric)
+    for reference in sorted(found, key=lambda reference: reference.path):
+        noise, mse = found[reference]
+        if noise > fraction * mse:
+            warnings.append(f"reference {reference.path}: its own variance on "
+                            f"{metric.removeprefix('corrected_')} {noise:.3g} is "
+                            f"{noise / mse:.1%} of the smallest MSE measured against it "
+                            f"({mse:.3g}), above the {fraction:.0%} allowed; raise "
+                            f"reference.spp")
     return warnings
 
 
@@ -394,7 +486,7 @@ def _costs(rows: Iterable[sqlite3.Row], scene: str | None, qualified: bool) -> d
     return {label: Cost(label, group[0]["spp"], len(group),
                         statistics.median(r["render_s"] for r in group),
                         min(r["render_s"] for r in group), max(r["render_s"] for r in group),
-                        group[0]["cpu"])
+                        group[0]["cpu"], tuple(r["render_s"] for r in group))
             for label, group in timings.items()}
 
 
@@ -426,5 +518,7 @@ def study_measurements(store: Store, study: str, scene: str | None = None) -> Me
                              _costs(store.study_cost_rows(study), scene, qualified))
     measurements.status_counts = store.study_status_counts(study)
     measurements.failures = [dict(row) for row in store.study_failures(study)]
-    measurements.warnings = _noise_warnings(results)
+    measurements.warnings = _noise_warnings(
+        results, measurements.metric,
+        (config.get("reference") or {}).get("max_noise_fraction", REFERENCE_NOISE_FRACTION))
     return measurements

@@ -12,7 +12,16 @@ from .canonical import Json, JsonObject
 from .measurements import Measurements, common_times, study_measurements, study_scenes
 from .store import Store
 from .suites import SuiteRow, baseline_algorithms, suite_ranking
-from .verdict import DEFAULT_POWER, Outcome, check_bias, evaluate, study_verdict
+from .verdict import (
+    DEFAULT_POWER,
+    Claim,
+    Outcome,
+    check_bias,
+    claims,
+    family_alpha,
+    grade,
+    study_verdict,
+)
 
 # The bias table without an `unbiased` expectation to take them from (4 sigma, 80 % power).
 DEFAULT_BIAS_SIGMAS = 4.0
@@ -54,36 +63,48 @@ class Report:
         return self.measurements.study
 
 
-def judged(measurements: Measurements, expectations: list[JsonObject] | None) -> Report:
-    """The measurements with their verdict, when the config has expectations."""
+def judged(measurements: Measurements, expectations: list[JsonObject] | None,
+           alpha: float) -> Report:
+    """The measurements with their verdict at family-wise error `alpha`, when the config has
+    expectations."""
     if not expectations:
         return Report(measurements)
-    outcomes = evaluate(measurements, expectations)
+    outcomes = grade(claims(measurements, expectations), alpha)
     return Report(measurements, expectations, outcomes, study_verdict(outcomes))
 
 
 def build_report(store: Store, study: str) -> Report:
     config = store.study_config(study)
     scenes = study_scenes(store, study)
+    alpha = family_alpha(config)
     if len(scenes) < 2:
-        return judged(study_measurements(store, study), config.get("expectations"))
-    return _suite_report(store, study, config, scenes)
+        return judged(study_measurements(store, study), config.get("expectations"), alpha)
+    return _suite_report(store, study, config, scenes, alpha)
 
 
-def _suite_report(store: Store, study: str, config: JsonObject, scenes: list[str]) -> Report:
-    """Each expectation is judged on each scene (or on the one its `scene` names); the study's
-    verdict is over all those outcomes."""
+def _suite_report(store: Store, study: str, config: JsonObject, scenes: list[str],
+                  alpha: float) -> Report:
+    """Each expectation is judged on each scene (or on the one its `scene` names), and every
+    scene's tests are one family: the study's verdict is over all those outcomes."""
     expectations = config.get("expectations") or []
-    per_scene, outcomes = {}, []
+    per_scene, made_by_scene = {}, {}
     for scene in scenes:
         chosen = [(index, e) for index, e in enumerate(expectations)
                   if e.get("scene", scene) == scene]
-        sub = judged(study_measurements(store, study, scene), [e for _, e in chosen])
-        for outcome, (index, _) in zip(sub.outcomes, chosen, strict=True):
-            outcome.index = index
-            outcome.why = f"{scene}: {outcome.why or outcome.kind}"
-        per_scene[scene] = sub
-        outcomes += sub.outcomes
+        measurements = study_measurements(store, study, scene)
+        made: list[Claim] = claims(measurements, [e for _, e in chosen])
+        for claim, (index, _) in zip(made, chosen, strict=True):
+            claim.index = index
+            claim.why = f"{scene}: {claim.why or claim.kind}"
+        per_scene[scene] = Report(measurements, [e for _, e in chosen])
+        made_by_scene[scene] = made
+    outcomes = grade([claim for made in made_by_scene.values() for claim in made], alpha)
+    start = 0
+    for scene, made in made_by_scene.items():
+        sub = per_scene[scene]
+        sub.outcomes = outcomes[start:start + len(made)]
+        sub.verdict = study_verdict(sub.outcomes) if sub.outcomes else None
+        start += len(made)
     rows = store.study_result_rows(study)
     found = baseline_algorithms(config["baseline"], [
         (json.loads(row["job_json"]), row["variant"], row["algorithm"]) for row in rows])

@@ -10,6 +10,7 @@ from .integrate_study import integration_measurements
 from .measurements import Measurements, study_measurements
 from .report import build_report, judged
 from .store import Store
+from .verdict import family_alpha
 
 
 def measurements_of(store: Store, name: str, config: JsonObject) -> Measurements:
@@ -39,7 +40,7 @@ def _verdict(store: Store, name: str, config: JsonObject) -> str:
         return "—"
     if config.get("kind") != INTEGRATE_KIND:   # a scene suite is judged scene by scene
         return build_report(store, name).verdict or "—"
-    return judged(measurements, config["expectations"]).verdict or "—"
+    return judged(measurements, config["expectations"], family_alpha(config)).verdict or "—"
 
 
 def study_states(store: Store) -> list[StudyState]:

@@ -24,7 +24,7 @@ from .report import (
 )
 from .store import Store
 from .studies import integration_study, measurements_of
-from .verdict import HOLDS, NOT, NOT_SETTLED, PART, Outcome
+from .verdict import HOLDS, NOT, NOT_SETTLED, PART, Outcome, family_alpha
 
 MARKS = {HOLDS: "✓", PART: "~", NOT: "✗", NOT_SETTLED: "?"}   # per expectation in the index
 
@@ -76,7 +76,7 @@ def _measured(store: Store, study_name: str, config: JsonObject,
     plots = [plot.plot_convergence(integrate_study.for_integrand(measurements, study, name),
                                    folder / f"{study_name}-{name}-rmse-vs-n.png", "N points")
              for name in dict.fromkeys(config["integrands"])]
-    return judged(measurements, config["expectations"]), plots
+    return judged(measurements, config["expectations"], family_alpha(config)), plots
 
 
 def write_study_report(store: Store, study_name: str, folder: Path, renderer_version: str,

@@ -1,36 +1,149 @@
-"""A study's verdict, computed from its measurements: each expectation in the config's
-`expectations` list (docs/studies.md) is checked against the numbers and graded `holds`,
-`holds only in part`, `does not hold here` or (a bias check too weak to have seen the bias the
-config forbids) `not settled`, with a sentence giving the numbers it rests on.
+"""A study's verdict: each expectation in the config's `expectations` list (docs/studies.md) is a
+statistical test of its claim, decided from intervals at a stated confidence, family-wise over
+the study (intervals.py).
 
-An expectation that compares at several points (every spp, every common time, every algorithm)
-holds when all of them pass, does not hold when none does, and holds in part otherwise. A slope
-holds inside its interval, holds in part when the interval is within two standard errors of it.
-The study holds when every expectation holds, does not hold when none holds even in part.
+Each expectation becomes one or more points (every spp of a `compare`, every common time of an
+`equal_time`, ...), and each point one or more tests (a `best` tests its algorithm against each
+rival). Every test of a study but the `unbiased` checks enters one Holm procedure at the
+study's family-wise alpha (1 - `confidence`, default 5 %; divided by the number of looks when
+the seeds are added in rounds). A test decides for its claim (holds), against it (does not hold
+here), or neither (not settled), and prints the interval at the level it was decided at:
+
+- `compare`: the ratio of the metric (mine / theirs), from per-seed log ratios where the seeds
+  are shared, else from the two means; the claim is its side of 1.
+- `equal_time`: the same ratio of each algorithm's fitted error-vs-time lines, fitted per seed,
+  at common times, its standard error carrying the measured cost's spread too.
+- `best`: at each point, the algorithm against every rival, each a `compare` of the metric.
+- `slope`: the per-seed slope's interval inside `within` (holds), wholly outside (does not),
+  or straddling an end (not settled); `at_most` or `at_least` makes it one-sided.
+- `unbiased` (not in the family: it claims an absence): |mean error| / s.e. against a Student-t
+  band at the false-alarm rate of `within_se` normal sigma, and "not settled" where the check
+  could not have seen the bias the config tolerates (`max_bias_percent`) with `power`.
+
+A point holds when all its tests hold, does not hold when one is contrary, else is not settled.
+An expectation holds when all its points hold, does not hold when none holds and one is
+contrary, is not settled when none is decided, and holds only in part otherwise.
 """
 
 import fnmatch
 import math
 from collections.abc import Collection
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 from scipy import optimize, stats
 
 from .canonical import JsonObject
-from .config import EXPECTATION_METRICS
-from .measurements import Bias, Cell, Line, Measurements, common_times, time_line
+from .config import EXPECTATION_METRICS, seed_looks
+from .intervals import (
+    CLAIMED,
+    CONTRARY,
+    DEFAULT_CONFIDENCE,
+    BandTest,
+    LogRatio,
+    holm_levels,
+    log_ratio,
+)
+from .measurements import (
+    Bias,
+    Cell,
+    Measurements,
+    common_times,
+    log_time_variance,
+    seed_logs_at_times,
+    seed_values,
+)
 
 HOLDS, PART, NOT = "holds", "holds only in part", "does not hold here"
-NOT_SETTLED = "not settled"   # passed, but too weak to have seen what the config forbids
-SLOPE_TOLERANCE_SE = 2.0
+NOT_SETTLED = "not settled"
 # Defaults of an `unbiased` expectation: the largest bias the claim tolerates, in % of the
 # image mean, and the power the check must have to detect it (docs/studies.md).
 DEFAULT_MAX_BIAS_PERCENT = 0.5
 DEFAULT_POWER = 0.8
 # metric -> whether larger is better (for "best"): efficiency alone is.
 LARGER_IS_BETTER = {metric: metric == "efficiency" for metric in EXPECTATION_METRICS}
+# The power `seeds_needed` predicts for: the chance that the seeds it names settle a test.
+PLANNING_POWER = 0.8
 
+
+@dataclass
+class Test:
+    """One hypothesis of the study's family: a log ratio against 1, or a value against a band."""
+    statistic: LogRatio | BandTest
+    claimed_lower: bool = True   # a ratio's claim: below 1 (or above)
+    level: float = math.nan      # what Holm decides it at
+
+    def p_value(self) -> float:
+        return self.statistic.p_value()
+
+    def side(self) -> str:
+        if isinstance(self.statistic, BandTest):
+            return self.statistic.side(self.level)
+        return self.statistic.side(self.level, self.claimed_lower)
+
+    @property
+    def seeds(self) -> int:
+        s = self.statistic
+        return s.seeds if isinstance(s, LogRatio) else int(round(s.dof)) + 1
+
+    def interval_text(self) -> str:
+        low, high = self.statistic.interval(self.level)
+        confidence = f"{100 * (1 - self.level):.4g} %"
+        if isinstance(self.statistic, BandTest):
+            return f"{self.statistic.estimate:.3f} [{low:.3f}, {high:.3f}] ({confidence})"
+        return f"{self.statistic.ratio:.3g} [{low:.3g}, {high:.3g}] ({confidence})"
+
+    def seeds_needed(self) -> float:
+        """The seeds that would decide this test with PLANNING_POWER at its level, if its
+        estimate were the truth and its per-seed spread stayed: ((q + z) sigma / margin)^2."""
+        s = self.statistic
+        n = self.seeds
+        sigma = s.standard_error * math.sqrt(n)
+        if isinstance(s, BandTest):
+            margin = min(abs(s.estimate - s.low), abs(s.high - s.estimate))
+        else:
+            margin = abs(s.estimate)
+        if not margin > 0:
+            return math.inf
+        q = float(stats.norm.isf(self.level / 2)) + float(stats.norm.ppf(PLANNING_POWER))
+        return max(float(math.ceil((q * sigma / margin) ** 2)), float(n))
+
+
+@dataclass
+class Point:
+    where: str                       # "64 spp", "0.31 s", ...
+    tests: list[Test]
+    labels: list[str] = field(default_factory=list)   # per test, e.g. the rival's name
+    cells: set[tuple[str, int]] = field(default_factory=set)   # (algorithm, spp) it rests on
+    note: str = ""                   # why there is no test
+
+    def grade(self) -> str:
+        if not self.tests:
+            return NOT_SETTLED
+        sides = [test.side() for test in self.tests]
+        if all(side == CLAIMED for side in sides):
+            return HOLDS
+        return NOT if CONTRARY in sides else NOT_SETTLED
+
+    def text(self) -> str:
+        if not self.tests:
+            return f"{self.where}: {self.note}"
+        parts = [(f"{label} " if label else "") + test.interval_text()
+                 for test, label in zip(self.tests, self.labels or [""] * len(self.tests),
+                                        strict=True)]
+        return f"{self.where}: {'; '.join(parts)} {self.grade()}"
+
+
+@dataclass
+class Claim:
+    """An expectation before grading: its points, or (an `unbiased` check) its own grade."""
+    index: int
+    kind: str
+    why: str
+    criterion: str
+    points: list[Point] = field(default_factory=list)
+    subject: str = ""                # what the points measure, for the detail line
+    fixed: tuple[str, str, str] | None = None   # (grade, detail, short) graded outside Holm
 
 
 @dataclass
@@ -38,19 +151,24 @@ class Outcome:
     index: int
     kind: str
     grade: str
-    detail: str      # the numbers behind the grade
+    detail: str      # the numbers behind the grade: every point's interval
     short: str       # the key number alone, for the one-line index
-    why: str         # what the expectation tests, from the config
+    why: str         # what the expectation claims, from the config
+    criterion: str = ""   # what is graded, generated from the expectation
+    seeds: str = ""       # the seeds the grade rests on
+    intervals: list[JsonObject] = field(default_factory=list)   # per test, for csv and json
+    undecided_cells: list[tuple[str, int]] = field(default_factory=list)
+    seeds_needed: float = math.nan   # predicted, to settle every undecided point
 
 
-def _grade_fraction(passed: int, total: int) -> str:
-    return HOLDS if total and passed == total else NOT if passed == 0 else PART
-
-
-def _cells_by_spp(measurements: Measurements, algorithm: str, spp_filter: Collection[int] | None
-                  ) -> dict[int, Cell]:
-    return {c.spp: c for c in measurements.series(algorithm)
-            if spp_filter is None or c.spp in spp_filter}
+def _grade_of_points(grades: list[str]) -> str:
+    if grades and all(g == HOLDS for g in grades):
+        return HOLDS
+    if HOLDS not in grades and NOT in grades:
+        return NOT
+    if all(g == NOT_SETTLED for g in grades):
+        return NOT_SETTLED
+    return PART
 
 
 def _fit_metric(measurements: Measurements, e: JsonObject) -> str:
@@ -59,111 +177,154 @@ def _fit_metric(measurements: Measurements, e: JsonObject) -> str:
     return e.get("metric") or measurements.fit_metric
 
 
-# Each check returns (grade, detail, short).
-def _slope(measurements: Measurements, e: JsonObject) -> tuple[str, str, str]:
-    metric = _fit_metric(measurements, e)
-    fitted = measurements.slopes.get((e["algorithm"], metric))
-    if fitted is None:
-        if not any(metric in cell.metrics for cell in measurements.series(e["algorithm"])):
-            # The one way a measured study lacks a metric: a mask that leaves no pixel.
-            why = " (every pixel of the reference sees an emitter)" if "masked" in metric else ""
-            return NOT, f"{e['algorithm']}: no result has {metric}{why}, no slope", "—"
-        return NOT, f"{e['algorithm']}: fewer than two sample counts measured, no slope", "—"
-    low, high = e["within"]
-    error = fitted.standard_error if math.isfinite(fitted.standard_error) else 0.0
-    distance = max(low - fitted.slope, fitted.slope - high, 0.0)
-    grade = HOLDS if distance == 0 else PART if distance <= SLOPE_TOLERANCE_SE * error else NOT
-    return grade, (f"{e['algorithm']}: slope of {metric} {fitted.slope:.3f} ± {error:.3f} "
-                   f"(mean ± s.e. over {fitted.seeds} per-seed fits, N "
-                   f"{fitted.spp_range[0]}..{fitted.spp_range[1]}), expected in [{low}, {high}]"
-                   ), f"slope {fitted.slope:.2f} ± {error:.2f}"
+def _cells_by_spp(measurements: Measurements, algorithm: str, spp_filter: Collection[int] | None
+                  ) -> dict[int, Cell]:
+    return {c.spp: c for c in measurements.series(algorithm)
+            if spp_filter is None or c.spp in spp_filter}
 
 
-def _passes(value: float, other: float, direction: str) -> bool:
-    return value < other if direction == "lower" else value > other
+def _ratio_of(measurements: Measurements, algorithm: str, other: str, spp: int, metric: str
+              ) -> LogRatio | None:
+    """The per-seed log ratio of a metric at one spp; efficiency also carries both costs'
+    spread (its time is shared by every seed of a cell)."""
+    ratio = log_ratio(seed_values(measurements, algorithm, spp, metric),
+                      seed_values(measurements, other, spp, metric))
+    if ratio is not None and metric == "efficiency":
+        ratio = ratio.with_extra_variance(log_time_variance(measurements, algorithm)
+                                          + log_time_variance(measurements, other))
+    return ratio
 
 
-def _span(values: list[float]) -> str:
-    return f"{min(values):.2g}..{max(values):.2g}" if values else "—"
+def _spp_points(measurements: Measurements, algorithm: str, rivals: list[str], metric: str,
+                spp_filter: Collection[int] | None, claimed_lower: bool) -> list[Point]:
+    mine = _cells_by_spp(measurements, algorithm, spp_filter)
+    theirs = [_cells_by_spp(measurements, rival, spp_filter) for rival in rivals]
+    points = []
+    for spp in sorted(set(mine).intersection(*theirs) if theirs else set()):
+        ratios = [_ratio_of(measurements, algorithm, rival, spp, metric) for rival in rivals]
+        cells = {(algorithm, spp)} | {(rival, spp) for rival in rivals}
+        if any(r is None for r in ratios):
+            points.append(Point(f"{spp} spp", [], cells=cells,
+                                note=f"no {metric} on two or more seeds of each side, or one "
+                                     f"that is not positive"))
+            continue
+        points.append(Point(f"{spp} spp", [Test(r, claimed_lower) for r in ratios if r],
+                            rivals if len(rivals) > 1 else [], cells))
+    return points
 
 
-def _compare(measurements: Measurements, e: JsonObject) -> tuple[str, str, str]:
-    mine = _cells_by_spp(measurements, e["algorithm"], e.get("spp"))
-    theirs = _cells_by_spp(measurements, e["than"], e.get("spp"))
+def _compare(measurements: Measurements, e: JsonObject) -> Claim:
     metric = e.get("metric") or measurements.metric
-    shared = sorted(spp for spp in set(mine) & set(theirs)
-                    if _has(mine[spp], metric) and _has(theirs[spp], metric))
-    passed = [spp for spp in shared if _passes(mine[spp].value(metric),
-                                               theirs[spp].value(metric), e["is"])]
-    ratios = {spp: mine[spp].value(metric) / theirs[spp].value(metric)
-              for spp in shared if theirs[spp].value(metric)}
-    listing = ", ".join(f"{spp}: {ratio:.3g}" for spp, ratio in ratios.items())
-    return _grade_fraction(len(passed), len(shared)), (
-        f"{metric} of {e['algorithm']} {e['is']} than {e['than']} at {len(passed)} of "
-        f"{len(shared)} spp; ratio by spp {{{listing}}}"), (
-        f"{metric} ratio {_span(list(ratios.values()))} ({len(passed)}/{len(shared)} {e['is']})")
+    claim = Claim(0, "compare", "", "")
+    claim.subject = f"{metric} of {e['algorithm']} / {e['than']}"
+    claim.points = _spp_points(measurements, e["algorithm"], [e["than"]], metric, e.get("spp"),
+                               e["is"] == "lower")
+    claim.criterion = (f"at each spp, the interval of the ratio of {metric} (mean of per-seed "
+                       f"log ratios where seeds are shared) below 1 "
+                       f"{'holds' if e['is'] == 'lower' else 'does not hold'}, above 1 "
+                       f"{'does not hold' if e['is'] == 'lower' else 'holds'}, containing 1 is "
+                       f"not settled")
+    return claim
 
 
-def _has(cell: Cell, metric: str) -> bool:
-    return metric in cell.metrics or metric in ("render_s", "efficiency")
+def _equal_time_points(measurements: Measurements, algorithm: str, rivals: list[str],
+                       metric: str, spp_filter: Collection[int] | None) -> list[Point]:
+    """At common times of the algorithms' mean error-vs-time lines: per-seed lines' log
+    ratios, paired by seed, with both costs' spread added (a cost shifts every seed's line)."""
+    names = [algorithm, *rivals]
+    lines = [measurements.time_line_of(name, metric, spp_filter) for name in names]
+    cells = {(name, c.spp) for name in names
+             for c in _cells_by_spp(measurements, name, spp_filter).values()}
+    if any(line is None for line in lines):
+        return [Point("equal time", [], cells=cells,
+                      note="an algorithm has fewer than two measured times")]
+    times, extrapolated = common_times([line for line in lines if line])
+    logs = {name: seed_logs_at_times(measurements, name, metric, times, spp_filter)
+            for name in names}
+    points = []
+    for i, time_s in enumerate(times):
+        tests = []
+        for rival in rivals:
+            ratio = log_ratio({seed: values[i] for seed, values in logs[algorithm].items()},
+                              {seed: values[i] for seed, values in logs[rival].items()},
+                              log_space=True)
+            if ratio is None:
+                continue
+            # A line's slope turns a shift of its log time into a shift of its log error.
+            cost_variance = sum(line.slope ** 2 * log_time_variance(measurements, name)
+                                for name, line in zip(names, lines, strict=True)
+                                if line and name in (algorithm, rival))
+            tests.append(Test(ratio.with_extra_variance(cost_variance), True))
+        where = f"{time_s:.3g} s" + (" (extrapolated)" if extrapolated else "")
+        if len(tests) < len(rivals):
+            points.append(Point(where, [], cells=cells, note="fewer than two seeds fitted"))
+        else:
+            points.append(Point(where, tests, rivals if len(rivals) > 1 else [], cells))
+    return points
 
 
-def _time_line(measurements: Measurements, algorithm: str, metric: str,
-               spp_filter: Collection[int] | None) -> Line | None:
-    """The study's fitted metric-vs-time line, or one refitted over the listed spp only."""
-    if spp_filter is None:
-        return measurements.time_lines.get((algorithm, metric))
-    return time_line(list(_cells_by_spp(measurements, algorithm, spp_filter).values()), metric)
-
-
-def _equal_time(measurements: Measurements, e: JsonObject) -> tuple[str, str, str]:
+def _equal_time(measurements: Measurements, e: JsonObject) -> Claim:
     metric = _fit_metric(measurements, e)
-    lines = [_time_line(measurements, e[key], metric, e.get("spp")) for key in ("algorithm",
-                                                                               "than")]
-    fitted = [line for line in lines if line is not None]
-    if len(fitted) < len(lines):
-        return NOT, "an algorithm has fewer than two measured times", "—"
-    times, extrapolated = common_times(fitted)
-    ratios = [fitted[0].at(t) / fitted[1].at(t) for t in times]
-    passed = sum(_passes(r, 1.0, e["is"]) for r in ratios)
-    return _grade_fraction(passed, len(times)), (
-        f"fitted {metric} of {e['algorithm']} / {e['than']} at {len(times)} common times "
-        f"{times[0]:.3g}..{times[-1]:.3g} s: " + ", ".join(f"{r:.3g}" for r in ratios)
-        + f"; {e['is']} at {passed} of {len(times)}"
-        + (" (time ranges do not overlap: extrapolated)" if extrapolated else "")), (
-        f"equal-time {metric} ratio {_span(ratios)} ({passed}/{len(times)} {e['is']})")
+    points = _equal_time_points(measurements, e["algorithm"], [e["than"]], metric, e.get("spp"))
+    if e["is"] == "higher":
+        for point in points:
+            for test in point.tests:
+                test.claimed_lower = False
+    side = "below" if e["is"] == "lower" else "above"
+    return Claim(0, "equal_time", "", (
+        f"at each of {len(points)} common times, the interval of the ratio of the per-seed "
+        f"fitted {metric}-vs-time lines (cost spread included) {side} 1 holds, on the other "
+        f"side does not hold, containing 1 is not settled"), points,
+        f"equal-time {metric} of {e['algorithm']} / {e['than']}")
 
 
-def _lowest_at(lines: dict[str, Line], time_s: float) -> str:
-    """The algorithm whose fitted line is lowest at `time_s`."""
-    return min(lines, key=lambda algorithm: lines[algorithm].at(time_s))
-
-
-def _best(measurements: Measurements, e: JsonObject) -> tuple[str, str, str]:
+def _best(measurements: Measurements, e: JsonObject) -> Claim:
     among = e.get("among") or measurements.algorithms
+    rivals = [a for a in among if a != e["algorithm"]]
     named = e.get("metric") or measurements.metric
     if named == "equal_time_rmse":
         metric = measurements.fit_metric
-        lines = {a: measurements.time_lines[(a, metric)] for a in among
-                 if (a, metric) in measurements.time_lines}
-        times, extrapolated = common_times(list(lines.values()))
-        winners = [_lowest_at(lines, t) for t in times]
-        where = [f"{t:.3g} s" for t in times]
-        note = " (time ranges do not overlap: extrapolated)" if extrapolated else ""
+        points = _equal_time_points(measurements, e["algorithm"], rivals, metric, e.get("spp"))
+        where = f"equal-time {metric}"
     else:
-        by_spp = {a: _cells_by_spp(measurements, a, e.get("spp")) for a in among}
-        shared = sorted(set.intersection(*(set(cells) for cells in by_spp.values())))
-        pick = max if LARGER_IS_BETTER[named] else min
-        winners = [pick(among, key=lambda a, s=s: by_spp[a][s].value(named))
-                   for s in shared]
-        where, note = [f"{s} spp" for s in shared], ""
-    passed = sum(winner == e["algorithm"] for winner in winners)
-    listing = "; ".join(f"{w}: {winner}" for w, winner in zip(where, winners, strict=True))
-    return _grade_fraction(passed, len(winners)), (
-        f"best {named} is {e['algorithm']} at {passed} of {len(winners)} points; "
-        f"winners: {listing}{note}"), f"best at {passed}/{len(winners)}" + (
-        "" if passed == len(winners) else
-        f" (else {', '.join(sorted(set(winners) - {e['algorithm']}))})")
+        larger = LARGER_IS_BETTER[named]
+        points = _spp_points(measurements, e["algorithm"], rivals, named, e.get("spp"),
+                             not larger)
+        where = named
+    return Claim(0, "best", "", (
+        f"at each point, {e['algorithm']} against each of {len(rivals)} rivals: every ratio's "
+        f"interval on the better side of 1 holds, any on the worse side does not hold, else "
+        f"not settled"), points, f"{where}: {e['algorithm']} against each rival")
+
+
+def _slope(measurements: Measurements, e: JsonObject) -> Claim:
+    metric = _fit_metric(measurements, e)
+    low, high = e.get("within") or [e.get("at_least", -math.inf), e.get("at_most", math.inf)]
+    band = (f"[{low}, {high}]" if math.isfinite(low) and math.isfinite(high)
+            else f"<= {high}" if math.isfinite(high) else f">= {low}")
+    claim = Claim(0, "slope", "", (
+        f"the interval of the slope of log {metric} on log spp (mean of per-seed fits, "
+        f"Student t) inside {band} holds, wholly outside does not hold, across an end is not "
+        f"settled"), subject=f"{e['algorithm']}: slope of {metric}, expected {band}")
+    algorithm = e["algorithm"]
+    cells = {(algorithm, c.spp) for c in measurements.series(algorithm)}
+    fitted = measurements.slopes.get((algorithm, metric))
+    if fitted is None:
+        if not any(metric in cell.metrics for cell in measurements.series(algorithm)):
+            # The one way a measured study lacks a metric: a mask that leaves no pixel.
+            why = " (every pixel of the reference sees an emitter)" if "masked" in metric else ""
+            note = f"no result has {metric}{why}, no slope"
+        else:
+            note = "fewer than two sample counts measured, no slope"
+        claim.fixed = (NOT, f"{algorithm}: {note}", "—")
+        return claim
+    where = f"N {fitted.spp_range[0]}..{fitted.spp_range[1]}"
+    if not fitted.standard_error > 0 or fitted.seeds < 2:
+        claim.points = [Point(where, [], cells=cells, note="fewer than two seeds fitted")]
+        return claim
+    claim.points = [Point(where, [Test(BandTest(fitted.slope, fitted.standard_error,
+                                                fitted.seeds - 1, low, high))], cells=cells)]
+    return claim
 
 
 def t_band(normal_sigmas: float, dof: int) -> float:
@@ -214,7 +375,11 @@ def check_bias(cell: Cell, within_se: float, power: float) -> BiasCheck:
     return BiasCheck(cell, bias, score, band, detectable)
 
 
-def _unbiased(measurements: Measurements, e: JsonObject) -> tuple[str, str, str]:
+def _span(values: list[float]) -> str:
+    return f"{min(values):.2g}..{max(values):.2g}" if values else "—"
+
+
+def _unbiased(measurements: Measurements, e: JsonObject) -> Claim:
     """|mean error| against a Student's t band at the false-alarm rate of `within_se` normal
     sigma; a point that passes is settled only if the check could have seen the largest bias
     the claim tolerates (`max_bias_percent` of the image mean) with the configured power."""
@@ -226,7 +391,7 @@ def _unbiased(measurements: Measurements, e: JsonObject) -> tuple[str, str, str]
               and c.bias is not None and c.seeds >= 2]
     clean = [check for check in checks if not check.biased]
     unsettled = [check for check in clean if not check.detectable <= tolerance]
-    grade = _grade_fraction(len(clean), len(checks))
+    grade = (HOLDS if checks and len(clean) == len(checks) else NOT if not clean else PART)
     if grade == HOLDS and unsettled:
         grade = NOT_SETTLED
     worst = max(checks, key=lambda c: c.score / c.band, default=None)
@@ -242,32 +407,112 @@ def _unbiased(measurements: Measurements, e: JsonObject) -> tuple[str, str, str]
                   f", the config tolerates {tolerance:g} %: settled at "
                   f"{len(clean) - len(unsettled)} of {len(checks)}"
                   if weakest else "")
-    return grade, (
-        f"|mean error| / s.e. below {bands or '—'} (Student's t with seeds - 1 degrees of "
-        f"freedom at the two-sided probability of {e['within_se']} normal sigma) at "
-        f"{len(clean)} of {len(checks)} points{worst_text}{power_text}"), (
+    criterion = (f"at each point, |mean error| / s.e. below Student's t band at the two-sided "
+                 f"false-alarm rate of {e['within_se']} normal sigma (seeds - 1 degrees of "
+                 f"freedom); passing settles only where a bias of {tolerance:g} % of the image "
+                 f"mean would be detected with {power:.0%} power")
+    claim = Claim(0, "unbiased", "", criterion)
+    claim.fixed = (grade, (
+        f"|mean error| / s.e. below {bands or '—'} at {len(clean)} of {len(checks)} points"
+        f"{worst_text}{power_text}"), (
         f"bias ≤ {worst.score if worst else math.nan:.1f} s.e. ({len(clean)}/{len(checks)} "
         f"within t-band {bands or '—'}); detects ≥ "
         f"{weakest.detectable if weakest else math.nan:.2g} % of the mean, needs ≤ "
-        f"{tolerance:g} %")
+        f"{tolerance:g} %"))
+    seeds = sorted({check.cell.seeds for check in checks})
+    claim.subject = f"{len(checks)} points, {'/'.join(map(str, seeds)) or '—'} seeds"
+    return claim
 
 
 CHECKS = {"slope": _slope, "compare": _compare, "equal_time": _equal_time, "best": _best,
           "unbiased": _unbiased}
 
 
-def evaluate(measurements: Measurements, expectations: list[JsonObject]) -> list[Outcome]:
-    outcomes = []
+def claims(measurements: Measurements, expectations: list[JsonObject]) -> list[Claim]:
+    """Each expectation's points and tests, not yet decided: a scene suite gathers every
+    scene's claims before `grade` decides them as one family."""
+    made = []
     for index, expectation in enumerate(expectations):
-        grade, detail, short = CHECKS[expectation["type"]](measurements, expectation)
-        outcomes.append(Outcome(index, expectation["type"], grade, detail, short,
-                                expectation.get("why", "")))
+        claim = CHECKS[expectation["type"]](measurements, expectation)
+        claim.index, claim.kind, claim.why = index, expectation["type"], expectation.get("why", "")
+        made.append(claim)
+    return made
+
+
+def _seeds_text(tests: list[Test]) -> str:
+    seeds = sorted({test.seeds for test in tests})
+    paired = {isinstance(t.statistic, LogRatio) and t.statistic.paired for t in tests}
+    kind = " paired" if paired == {True} else ""
+    return f"{'/'.join(map(str, seeds))} seeds{kind}" if seeds else "—"
+
+
+def grade(made: list[Claim], alpha: float) -> list[Outcome]:
+    """Holm over every test of the claims at family-wise `alpha`, then each claim's grade."""
+    tests = [test for claim in made for point in claim.points for test in point.tests]
+    for test, level in zip(tests, holm_levels([t.p_value() for t in tests], alpha), strict=True):
+        test.level = level
+    outcomes = []
+    for claim in made:
+        criterion = (f"{claim.criterion}; Holm over the study's {len(tests)} tests at "
+                     f"family-wise error {alpha:.3g}") if claim.fixed is None else claim.criterion
+        if claim.fixed is not None:
+            grade_, detail, short = claim.fixed
+            outcomes.append(Outcome(claim.index, claim.kind, grade_, detail, short, claim.why,
+                                    criterion, claim.subject))
+            continue
+        own = [test for point in claim.points for test in point.tests]
+        grades = [point.grade() for point in claim.points]
+        undecided = [point for point in claim.points if point.grade() != HOLDS
+                     and point.grade() != NOT]
+        needed = max((test.seeds_needed() for point in undecided for test in point.tests
+                      if test.side() not in (CLAIMED, CONTRARY)), default=math.nan)
+        counts = {g: grades.count(g) for g in (HOLDS, NOT, NOT_SETTLED)}
+        tally = ", ".join(f"{name} at {count}" for name, count in
+                          (("holds", counts[HOLDS]), ("contrary", counts[NOT]),
+                           ("not settled", counts[NOT_SETTLED])) if count)
+        detail = (f"{claim.subject}, {_seeds_text(own)}: "
+                  + "; ".join(point.text() for point in claim.points)
+                  + f" — {tally or 'no points'} of {len(claim.points)}")
+        estimates = [t.statistic.ratio if isinstance(t.statistic, LogRatio)
+                     else t.statistic.estimate for t in own]
+        noun = "slope" if claim.kind == "slope" else "ratio"
+        short = (f"{noun} {_span(estimates)} ({counts[HOLDS]}/{len(claim.points)} hold, "
+                 f"{counts[NOT_SETTLED]} not settled)")
+        intervals: list[JsonObject] = []
+        for point in claim.points:
+            for i, test in enumerate(point.tests):
+                low, high = test.statistic.interval(test.level)
+                value = (test.statistic.ratio if isinstance(test.statistic, LogRatio)
+                         else test.statistic.estimate)
+                intervals.append({"where": point.where,
+                                  "against": point.labels[i] if point.labels else "",
+                                  "estimate": value, "low": low, "high": high,
+                                  "confidence": 1 - test.level, "seeds": test.seeds,
+                                  "decision": test.side()})
+        outcomes.append(Outcome(
+            claim.index, claim.kind, _grade_of_points(grades), detail, short, claim.why,
+            criterion, _seeds_text(own), intervals,
+            sorted({cell for point in undecided for cell in point.cells}), needed))
     return outcomes
 
 
+def family_alpha(config: JsonObject) -> float:
+    """The study's family-wise error rate, split evenly over the looks at its seeds (a fixed
+    number, set by the config before any result: Bonferroni over the looks keeps the rate
+    whichever look the study stops at)."""
+    confidence = float(config.get("confidence", DEFAULT_CONFIDENCE))
+    return (1.0 - confidence) / len(seed_looks(config.get("seeds")))
+
+
+def evaluate(measurements: Measurements, expectations: list[JsonObject],
+             alpha: float = 1.0 - DEFAULT_CONFIDENCE) -> list[Outcome]:
+    return grade(claims(measurements, expectations), alpha)
+
+
 def study_verdict(outcomes: list[Outcome]) -> str:
-    """holds when every expectation holds; not settled when the rest hold and some are not
-    settled; does not hold when none holds even in part; else holds only in part."""
+    """holds when every expectation holds; does not hold when none holds even in part and one
+    does not hold; not settled when the rest hold and some are not settled; else holds only in
+    part."""
     if not outcomes:
         raise ValueError("no expectations: a verdict needs at least one")
     grades = {outcome.grade for outcome in outcomes}
@@ -275,4 +520,6 @@ def study_verdict(outcomes: list[Outcome]) -> str:
         return HOLDS
     if grades <= {HOLDS, NOT_SETTLED}:
         return NOT_SETTLED
-    return NOT if grades == {NOT} else PART
+    if NOT in grades and not grades & {HOLDS, PART}:
+        return NOT
+    return PART
