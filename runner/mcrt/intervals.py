@@ -8,11 +8,13 @@ test decides (claims a side) at level a exactly when p <= a, and its interval at
 1 - a then lies wholly on that side. So a report can print, for every test, the interval at
 the level Holm tested it at, and the interval agrees with the grade."""
 
+import functools
 import math
 import statistics
-from collections.abc import Mapping
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 
+import numpy as np
 from scipy import stats
 
 DEFAULT_CONFIDENCE = 0.95
@@ -21,6 +23,12 @@ DEFAULT_CONFIDENCE = 0.95
 CLAIMED, CONTRARY, UNDECIDED = "claimed", "contrary", "undecided"
 
 
+def standard_error(values: Sequence[float]) -> float:
+    """The standard error of the mean of two or more values."""
+    return float(np.std(values, ddof=1)) / math.sqrt(len(values))
+
+
+@functools.lru_cache(maxsize=4096)
 def _t_quantile(level: float, dof: float) -> float:
     """The two-sided critical value at level `level`: P(|T| > q) = level."""
     return float(stats.t.isf(level / 2.0, dof))
@@ -46,7 +54,8 @@ class LogRatio:
     def ratio(self) -> float:
         return math.exp(self.estimate)
 
-    def p_value(self) -> float:
+    @functools.cached_property
+    def p(self) -> float:
         """Two-sided p of the null 'ratio = 1'."""
         if not self.standard_error > 0:
             return 0.0 if self.estimate != 0 else 1.0
@@ -60,7 +69,7 @@ class LogRatio:
     def side(self, level: float, claimed_lower: bool) -> str:
         """CLAIMED when the interval at 1 - level lies wholly on the claimed side of 1,
         CONTRARY when wholly on the other side, else UNDECIDED."""
-        if self.p_value() > level:
+        if self.p > level:
             return UNDECIDED
         return CLAIMED if (self.estimate < 0) == claimed_lower else CONTRARY
 
@@ -81,8 +90,7 @@ def log_ratio(mine: Mapping[int, float], theirs: Mapping[int, float], log_space:
     if set(mine) == set(theirs):
         logs = [mine[seed] - theirs[seed] if log_space else math.log(mine[seed] / theirs[seed])
                 for seed in sorted(mine)]
-        return LogRatio(statistics.fmean(logs),
-                        statistics.stdev(logs) / math.sqrt(len(logs)), len(logs) - 1,
+        return LogRatio(statistics.fmean(logs), standard_error(logs), len(logs) - 1,
                         len(logs), True)
     # Unpaired: on each side the log of its mean and that log's variance, by the delta method
     # (s.e. / mean) for values, directly for logs; then Welch-Satterthwaite's dof.
@@ -90,7 +98,7 @@ def log_ratio(mine: Mapping[int, float], theirs: Mapping[int, float], log_space:
     for side in (mine, theirs):
         side_values = list(side.values())
         mean = statistics.fmean(side_values)
-        spread = statistics.stdev(side_values) / math.sqrt(len(side_values))
+        spread = standard_error(side_values)
         parts.append((mean if log_space else math.log(mean),
                       spread ** 2 if log_space else (spread / mean) ** 2, len(side_values)))
     (log_a, var_a, n_a), (log_b, var_b, n_b) = parts
@@ -118,7 +126,9 @@ class BandTest:
         inside = min(self.estimate - self.low, self.high - self.estimate)
         return inside if inside >= 0 else -inside
 
-    def p_value(self) -> float:
+    @functools.cached_property
+    def p(self) -> float:
+        """The smallest level at which the test decides."""
         if not self.standard_error > 0:
             return 0.0 if self._margin() > 0 else 1.0
         return float(2.0 * stats.t.sf(self._margin() / self.standard_error, self.dof))
@@ -128,7 +138,7 @@ class BandTest:
         return self.estimate - half, self.estimate + half
 
     def side(self, level: float) -> str:
-        if self.p_value() > level:
+        if self.p > level:
             return UNDECIDED
         return CLAIMED if self.low <= self.estimate <= self.high else CONTRARY
 

@@ -73,9 +73,6 @@ class Test:
     claimed_lower: bool = True   # a ratio's claim: below 1 (or above)
     level: float = math.nan      # what Holm decides it at
 
-    def p_value(self) -> float:
-        return self.statistic.p_value()
-
     def side(self) -> str:
         if isinstance(self.statistic, BandTest):
             return self.statistic.side(self.level)
@@ -449,7 +446,7 @@ def _seeds_text(tests: list[Test]) -> str:
 def grade(made: list[Claim], alpha: float) -> list[Outcome]:
     """Holm over every test of the claims at family-wise `alpha`, then each claim's grade."""
     tests = [test for claim in made for point in claim.points for test in point.tests]
-    for test, level in zip(tests, holm_levels([t.p_value() for t in tests], alpha), strict=True):
+    for test, level in zip(tests, holm_levels([t.statistic.p for t in tests], alpha), strict=True):
         test.level = level
     outcomes = []
     for claim in made:

@@ -39,7 +39,7 @@ INTEGRATE = {
     "kind": "integrate", "name": "integrals", "claim": "MC RMSE ~ N^-1/2",
     "integrands": ["gaussian", "ball4"],
     "samplers": [{"type": "independent"}, {"type": "sobol", "randomize": "owen"}],
-    "counts": [16, 64, 256, 1024, 4096], "trials": 8, "seeds": [0, 1, 2, 3],
+    "counts": [16, 64, 256, 1024, 4096], "trials": 64, "seeds": [0, 1, 2, 3],
     "expectations": [
         {"type": "slope", "algorithm": "gaussian independent", "within": [-0.6, -0.4],
          "why": "MC rate"},
@@ -59,7 +59,7 @@ def test_integration_study_runs_resumes_and_writes_up(tmp_path, renderer):
                           "JOIN jobs j ON j.id = i.job_id").fetchall()
         attempts = db.execute("SELECT SUM(attempts) FROM jobs").fetchone()[0]
     assert len(rows) == 80 == attempts
-    assert all(kind == "integration" and trials == 8 and mse >= 0 for kind, trials, mse in rows)
+    assert all(kind == "integration" and trials == 64 and mse >= 0 for kind, trials, mse in rows)
     assert "80 jobs, 80 done, 0 failed, 0 to run" in mcrt(tmp_path, renderer, "plan",
                                                           config).stdout
     again = mcrt(tmp_path, renderer, "run", config, "--jobs", "2")
@@ -72,8 +72,8 @@ def test_integration_study_runs_resumes_and_writes_up(tmp_path, renderer):
     assert written.returncode == 0, written.stderr
     report = (results / "integrals" / "report.md").read_text()
     summary = json.loads((results / "integrals" / "summary.json").read_text())
-    # The slope of MC on the smooth 2D integrand, 4 seeds x 8 trials per point: -1/2 within
-    # the expectation's interval, i.e. a tolerance of at least 0.1 = several standard errors.
+    # The slope of MC on the smooth 2D integrand, 4 seeds x 64 trials per point: -1/2 known to
+    # about +-0.02, so its interval (Student t, 3 dof, Holm over 6 tests) is inside the band.
     assert summary["outcomes"][0]["grade"] == "holds", summary
     assert summary["verdict"] in report
     for png in ("integrals-gaussian-rmse-vs-n.png", "integrals-ball4-rmse-vs-n.png"):
@@ -105,7 +105,7 @@ RENDER = {
     "expectations": [
         {"type": "unbiased", "algorithms": "*", "within_se": 4, "why": "no bias"},
         {"type": "compare", "metric": "rmse", "algorithm": "integrator.nee=true", "is": "lower",
-         "than": "integrator.nee=false", "why": "NEE helps"}]}
+         "than": "integrator.nee=false", "spp": [4, 16], "why": "NEE helps"}]}
 
 
 def test_render_study_write_up_has_verdict_bias_and_plots(tmp_path, renderer):
@@ -118,7 +118,8 @@ def test_render_study_write_up_has_verdict_bias_and_plots(tmp_path, renderer):
     assert ending[0] == "verdict: not settled", run.stdout
     assert ending[1].startswith("  [0] not settled: no bias — ") and "% of the image mean" in \
         ending[1]
-    assert ending[2].startswith("  [1] holds: NEE helps — rmse of integrator.nee=true lower")
+    assert ending[2].startswith("  [1] holds: NEE helps — rmse of integrator.nee=true / "
+                                "integrator.nee=false, 4 seeds paired: 4 spp: "), ending[2]
     csv_blocks = mcrt(tmp_path, renderer, "report", "tiny-render", "--format", "csv").stdout
     header, first = csv_blocks.splitlines()[:2]
     assert header.startswith("algorithm,integrator.nee,spp,seeds,rmse_mean,")

@@ -6,7 +6,7 @@ import math
 import numpy as np
 import pytest
 from mcrt.config import expectation_errors
-from mcrt.measurements import Bias, Cell, Estimate, Reference, SeedResult, aggregate
+from mcrt.measurements import Bias, Cell, Cost, Estimate, Reference, SeedResult, aggregate
 from mcrt.plot import plot_study
 from mcrt.store import Store
 from mcrt.verdict import HOLDS, NOT, NOT_SETTLED, PART, evaluate, study_verdict, t_band
@@ -19,9 +19,13 @@ def seed_result(algorithm, spp, rmse, seconds=None, seed=0, mean_error=math.nan,
 
 
 def power_law(algorithm, slope, scale=1.0, spps=(1, 4, 16, 64, 256), seconds_per_spp=1e-3,
-              seed=0):
-    return [seed_result(algorithm, spp, scale * spp ** slope, spp * seconds_per_spp, seed)
-            for spp in spps]
+              seeds=4, spread=0.02, rng_seed=0):
+    """Per-seed RMSE scale x spp^slope, each seed's curve scattered by a lognormal factor of
+    `spread` (about its coefficient of variation) per point, fixed seed."""
+    rng = np.random.default_rng(rng_seed)
+    return [seed_result(algorithm, spp, scale * spp ** slope * math.exp(spread * rng.normal()),
+                        spp * seconds_per_spp, seed)
+            for seed in range(seeds) for spp in spps]
 
 
 def grades(results, *expectations):
@@ -29,33 +33,75 @@ def grades(results, *expectations):
     return [outcome.grade for outcome in evaluate(measurements, list(expectations))]
 
 
-def test_slope_inside_near_and_far_from_its_interval():
-    # "mc": two seeds on the exact line, no spread. "noisy": seeds of slope -0.3 and -0.5, so
-    # the mean -0.4 has a standard error of 0.1 and lies 0.05 (< 2 s.e.) from [-0.55, -0.45].
-    results = (power_law("mc", -0.5) + power_law("mc", -0.5, seed=1)
-               + power_law("noisy", -0.3) + power_law("noisy", -0.5, seed=1))
-    assert grades(results, {"type": "slope", "algorithm": "mc", "within": [-0.55, -0.45]},
+def test_slope_inside_outside_and_across_its_band():
+    # 16 seeds of slope -1/2 with a 2 % scatter: the slope is known to about +-0.01, inside
+    # [-0.55, -0.45] and wholly outside [-0.45, -0.4]; with a 30 % scatter and 4 seeds its
+    # interval crosses both ends of the band: not settled.
+    precise = power_law("mc", -0.5, seeds=16)
+    noisy = power_law("noisy", -0.5, seeds=4, spread=0.3, rng_seed=1)
+    assert grades(precise + noisy,
+                  {"type": "slope", "algorithm": "mc", "within": [-0.55, -0.45]},
                   {"type": "slope", "algorithm": "mc", "within": [-0.45, -0.4]},
                   {"type": "slope", "algorithm": "noisy", "within": [-0.55, -0.45]},
-                  ) == [HOLDS, NOT, PART]
+                  ) == [HOLDS, NOT, NOT_SETTLED]
 
 
-def test_compare_counts_the_spp_where_it_holds():
-    falling = power_law("a", -0.5, scale=0.5)     # 0.5, 0.25, 0.125 at 1, 4, 16 spp
-    crossing = [seed_result("b", 1, 0.3), seed_result("b", 4, 0.3), seed_result("b", 16, 0.1)]
+def test_a_one_sided_slope_bound_passes_a_faster_rate():
+    # Eq. 15.7 bounds QMC's error from above: N^-0.7 is at least as fast as N^-0.55. A band
+    # [-0.8, -0.55] would fail a rate of -0.9; `at_most` holds it, and fails -0.4.
+    results = power_law("fast", -0.9, seeds=16) + power_law("slow", -0.4, seeds=16, rng_seed=2)
+    assert grades(results, {"type": "slope", "algorithm": "fast", "at_most": -0.55},
+                  {"type": "slope", "algorithm": "fast", "within": [-0.8, -0.55]},
+                  {"type": "slope", "algorithm": "slow", "at_most": -0.55},
+                  {"type": "slope", "algorithm": "slow", "at_least": -0.55}) == [
+        HOLDS, NOT, NOT, HOLDS]
+
+
+def test_compare_decides_each_spp_from_its_interval():
+    # "a" has 0.6 of "b"'s error at 4 and 16 spp and the same at 1 spp; 8 seeds, 2 % scatter.
+    a = power_law("a", -0.5, scale=0.6, spps=(4, 16), seeds=8) + power_law(
+        "a", -0.5, spps=(1,), seeds=8, rng_seed=3)
+    b = power_law("b", -0.5, spps=(1, 4, 16), seeds=8, rng_seed=4)
     e = {"type": "compare", "metric": "rmse", "algorithm": "a", "is": "lower", "than": "b"}
-    assert grades(falling + crossing, e, dict(e, spp=[4]), dict(e, spp=[1, 16]),
-                  dict(e, **{"is": "higher"})) == [PART, HOLDS, NOT, PART]
+    assert grades(a + b, e, dict(e, spp=[4, 16]), dict(e, spp=[1]),
+                  dict(e, spp=[4], **{"is": "higher"})) == [
+        PART, HOLDS, NOT_SETTLED, NOT]
+
+
+def test_compare_prints_each_interval_and_its_seeds():
+    a = power_law("a", -0.5, scale=0.6, spps=(4,), seeds=8)
+    b = power_law("b", -0.5, spps=(4,), seeds=8, rng_seed=4)
+    [outcome] = evaluate(aggregate("t", "", a + b), [
+        {"type": "compare", "metric": "rmse", "algorithm": "a", "is": "lower", "than": "b"}])
+    [interval] = outcome.intervals
+    assert interval["low"] < 0.6 < interval["high"] < 1.0, interval
+    assert interval["confidence"] == pytest.approx(0.95) and interval["seeds"] == 8
+    assert "8 seeds paired" in outcome.detail and "(95 %)" in outcome.detail, outcome.detail
+    assert "Holm over the study's 1 tests at family-wise error 0.05" in outcome.criterion
+
+
+def test_two_names_for_one_estimator_are_not_settled():
+    # The same distribution under two names: no difference may be claimed.
+    a = power_law("a", -0.5, seeds=4, spread=0.05, rng_seed=5)
+    b = power_law("b", -0.5, seeds=4, spread=0.05, rng_seed=6)
+    e = {"type": "compare", "metric": "rmse", "algorithm": "a", "is": "lower", "than": "b"}
+    assert grades(a + b, e, {"type": "equal_time", "algorithm": "a", "is": "lower",
+                             "than": "b"}, {"type": "best", "algorithm": "a"}) == [
+        NOT_SETTLED, NOT_SETTLED, NOT_SETTLED]
 
 
 def test_compare_and_best_without_a_metric_use_the_studys():
     # Whole-image RMSE ranks "edge" first, the masked RMSE "estimator": an expectation that
     # names no metric must be judged by the study's ranking metric, whichever that is.
-    def result(algorithm, spp, rmse, rmse_masked):
-        return SeedResult(algorithm, {}, spp, 0, {"rmse": rmse, "rmse_masked": rmse_masked},
+    rng = np.random.default_rng(9)
+
+    def result(algorithm, spp, seed, rmse, rmse_masked):
+        jitter = math.exp(0.01 * rng.normal())
+        return SeedResult(algorithm, {}, spp, seed, {"rmse": rmse * jitter,
+                                                     "rmse_masked": rmse_masked * jitter},
                           spp * 1e-3, math.nan, None)
-    results = [result("edge", spp, 0.1, 0.3) for spp in (1, 4)] + [
-        result("estimator", spp, 0.2, 0.1) for spp in (1, 4)]
+    results = [result("edge", spp, seed, 0.1, 0.3) for spp in (1, 4) for seed in range(4)] + [
+        result("estimator", spp, seed, 0.2, 0.1) for spp in (1, 4) for seed in range(4)]
     compare = {"type": "compare", "algorithm": "estimator", "is": "lower", "than": "edge"}
     best = {"type": "best", "algorithm": "estimator"}
     for metric, expected in (("rmse_masked", HOLDS), ("rmse", NOT)):
@@ -76,23 +122,44 @@ def test_a_metric_no_result_has_is_named_and_leaves_efficiency_undefined(tmp_pat
     assert plot_study(Store(tmp_path / "mcrt.sqlite"), measurements, tmp_path) == []
 
 
-def test_equal_time_reads_fitted_lines_at_common_times():
-    # Same error per spp, but "slow" takes 4x the time: at equal time it is 2x worse (slope -1/2).
-    fast = power_law("fast", -0.5)
-    slow = power_law("slow", -0.5, seconds_per_spp=4e-3)
+def test_equal_time_reads_per_seed_lines_at_common_times():
+    # Same error per spp, but "slow" takes 4x the time: at equal time it is 2x worse (slope
+    # -1/2), at each of the three common times.
+    fast = power_law("fast", -0.5, seeds=8)
+    slow = power_law("slow", -0.5, seconds_per_spp=4e-3, seeds=8, rng_seed=1)
     measurements = aggregate("t", "", fast + slow)
     [outcome] = evaluate(measurements, [{"type": "equal_time", "algorithm": "fast", "is": "lower",
                                          "than": "slow"}])
-    assert outcome.grade == HOLDS
-    assert "0.5, 0.5, 0.5, 0.5, 0.5" in outcome.detail
+    assert outcome.grade == HOLDS, outcome.detail
+    assert [round(i["estimate"], 1) for i in outcome.intervals] == [0.5, 0.5, 0.5]
 
 
-def test_best_by_efficiency_and_at_equal_time():
-    points = (power_law("one", -0.5) + power_law("two", -0.5, scale=0.8, seconds_per_spp=2e-3)
-              + power_law("three", -0.5, scale=0.9))
+def test_equal_time_carries_the_costs_spread():
+    # The same two lines; a cost timed with a 50 % spread over its repeats widens the interval
+    # until the factor of 2 is no longer settled.
+    fast = power_law("fast", -0.5, seeds=8)
+    slow = power_law("slow", -0.5, seconds_per_spp=4e-3, seeds=8, rng_seed=1)
+    steady = {name: Cost(name, 1, 5, 1.0, 1.0, 1.0, 0, (1.0, 1.0, 1.0, 1.0, 1.0))
+              for name in ("fast", "slow")}
+    wild = {"fast": Cost("fast", 1, 5, 1.0, 0.25, 4.0, 0, (0.25, 4.0, 0.5, 2.0, 1.0)),
+            "slow": Cost("slow", 1, 5, 4.0, 4.0, 4.0, 0, (4.0,) * 5)}
+    e = {"type": "equal_time", "algorithm": "fast", "is": "lower", "than": "slow"}
+    [steady_outcome] = evaluate(aggregate("t", "", fast + slow, costs=steady), [e])
+    [wild_outcome] = evaluate(aggregate("t", "", fast + slow, costs=wild), [e])
+    width = [i["high"] / i["low"] for i in steady_outcome.intervals]
+    wide = [i["high"] / i["low"] for i in wild_outcome.intervals]
+    assert all(w > 2 * v for v, w in zip(width, wide, strict=True)), (width, wide)
+
+
+def test_best_by_efficiency_at_equal_time_and_by_error():
+    points = (power_law("one", -0.5, seeds=8) + power_law(
+        "two", -0.5, scale=0.8, seconds_per_spp=2e-3, seeds=8, rng_seed=1)
+              + power_law("three", -0.5, scale=0.9, seeds=8, rng_seed=2))
     assert grades(points, {"type": "best", "metric": "efficiency", "algorithm": "three"},
                   {"type": "best", "metric": "equal_time_rmse", "algorithm": "three"},
-                  {"type": "best", "metric": "rmse", "algorithm": "two"}) == [HOLDS, HOLDS, HOLDS]
+                  {"type": "best", "metric": "rmse", "algorithm": "two"},
+                  {"type": "best", "metric": "rmse", "algorithm": "one"}) == [
+        HOLDS, HOLDS, HOLDS, NOT]
 
 
 def bias_cell(algorithm, spp, mean_error, standard_error, seeds=4, image_mean=1000.0):
@@ -174,7 +241,8 @@ def test_study_verdict_combines_grades():
     assert study_verdict([_outcome(PART)]) == PART
     assert study_verdict([_outcome(NOT), _outcome(NOT)]) == NOT
     assert study_verdict([_outcome(HOLDS), _outcome(NOT_SETTLED)]) == NOT_SETTLED
-    assert study_verdict([_outcome(NOT_SETTLED), _outcome(NOT)]) == PART
+    assert study_verdict([_outcome(NOT_SETTLED), _outcome(NOT)]) == NOT
+    assert study_verdict([_outcome(NOT_SETTLED), _outcome(NOT), _outcome(HOLDS)]) == PART
     with pytest.raises(ValueError):
         study_verdict([])
 
@@ -213,8 +281,10 @@ def test_bad_expectations_are_named_by_key_path():
         {"type": "unbiased", "algorithms": "variant=*", "within_se": 0, "power": 1.5,
          "max_bias_percent": -1},
         {"type": "magic"},
+        {"type": "slope", "algorithm": "sampler=stratified", "within": [-1, 0], "at_most": 0},
     ], labels)
     expected = ["expectations[0].within: expected [low, high] with low < high",
+                "expectations[5]: expected exactly one of within, at_most, at_least",
                 "expectations[0].algorithm: no algorithm 'sampler=sobol' in this study",
                 "expectations[1].colour: unknown key",
                 "expectations[1].metric: expected one of",
