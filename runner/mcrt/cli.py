@@ -13,7 +13,7 @@ from typing import TYPE_CHECKING, NoReturn
 
 from . import __version__
 from .canonical import canonical_json, renderer_canonicalizer
-from .config import ConfigError, IntegrationStudy, expectation_errors, load_study
+from .config import ConfigError, IntegrationStudy, Study, expectation_errors, load_study
 from .executors import DEFAULT_WORKER_WAIT_S
 from .paths import (
     DEFAULT_DB,
@@ -41,6 +41,7 @@ QUERY_MAX_ROWS = 10_000
 def _load_plan(args: argparse.Namespace) -> "tuple[PlannedStudy, Path]":
     """Config -> validated plan, or exit 2 with every error listed and nothing run."""
     from .job_check import check_jobs_with_renderer
+    from .measurements import scene_label
     from .study_run import plan_study
 
     try:
@@ -52,6 +53,9 @@ def _load_plan(args: argparse.Namespace) -> "tuple[PlannedStudy, Path]":
         _fail("renderer", [str(error)])
     plan = plan_study(study, renderer_version(renderer), renderer_canonicalizer(str(renderer)))
     labels = sorted({planned.algorithm for planned, _, _ in plan.jobs})
+    if isinstance(study, Study) and "scene" in study.axes:   # a suite: across scenes, too
+        labels += sorted({f"scene={scene_label(planned.job)} {planned.algorithm}"
+                          for planned, _, _ in plan.jobs})
     errors = expectation_errors(study.raw.get("expectations"), labels)
     check = check_jobs_with_renderer(plan, str(renderer), args.jobs or os.cpu_count() or 1)
     for warning in check.warnings:   # the scene's: what the renderer ignored or repaired

@@ -60,7 +60,7 @@ DEFAULT_RANKING_METRIC = "rmse_masked"
 # What an expectation may compare: the per-seed metrics and two of every cell.
 EXPECTATION_METRICS = [*METRICS, "render_s", "efficiency"]
 EXPECTATION_TYPES = {"slope": {"algorithm"},
-                     "compare": {"algorithm", "is", "than"},
+                     "compare": {"algorithm", "than"},
                      "equal_time": {"algorithm", "is", "than"},
                      "best": {"algorithm"},
                      "unbiased": {"algorithms", "within_se"}}
@@ -71,7 +71,7 @@ SLOPE_BOUNDS = ("within", "at_most", "at_least")
 # An expectation without `metric` is judged by the study's (its ranking metric, or that
 # metric's noise-corrected form for fits).
 EXPECTATION_OPTIONAL_BY_TYPE = {"slope": {"metric", *SLOPE_BOUNDS}, "equal_time": {"metric"},
-                                "compare": {"metric"}, "best": {"metric"},
+                                "compare": {"metric", "is", "within"}, "best": {"metric"},
                                 "unbiased": {"max_bias_percent", "power"}}
 
 
@@ -106,6 +106,8 @@ def expectation_errors(expectations: Json, labels: list[str] | None) -> list[str
             errors.append(f"{where}.{key}: unknown key for type {quote(kind)}")
         if kind == "slope":
             errors += _slope_bound_errors(expectation, where)
+        if kind == "compare":
+            errors += _compare_claim_errors(expectation, where)
         if "metric" in expectation and expectation["metric"] not in [
                 *EXPECTATION_METRICS, "equal_time_rmse"]:
             errors.append(f"{where}.metric: expected one of {', '.join(EXPECTATION_METRICS)}"
@@ -149,6 +151,21 @@ def _slope_bound_errors(expectation: JsonObject, where: str) -> list[str]:
     if not (isinstance(value, list) and len(value) == 2 and all(
             isinstance(v, int | float) for v in value) and value[0] < value[1]):
         return [f"{where}.within: expected [low, high] with low < high, got {quote(value)}"]
+    return []
+
+
+def _compare_claim_errors(expectation: JsonObject, where: str) -> list[str]:
+    """A compare claims a side (`is`: lower or higher) or an equivalence (`within`: the ratio
+    mine / theirs in [low, high], 0 < low < 1 < high)."""
+    claims = [key for key in ("is", "within") if key in expectation]
+    if len(claims) != 1:
+        return [f"{where}: expected exactly one of is, within, got {', '.join(claims) or 'none'}"]
+    within = expectation.get("within")
+    if claims == ["within"] and not (
+            isinstance(within, list) and len(within) == 2
+            and all(_is_number_in(v, 0.0, math.inf) for v in within) and within[0] < 1 < within[1]):
+        return [f"{where}.within: expected a ratio band [low, high] with 0 < low < 1 < high, "
+                f"got {quote(within)}"]
     return []
 
 

@@ -84,13 +84,20 @@ def build_report(store: Store, study: str) -> Report:
 
 def _suite_report(store: Store, study: str, config: JsonObject, scenes: list[str],
                   alpha: float) -> Report:
-    """Each expectation is judged on each scene (or on the one its `scene` names), and every
-    scene's tests are one family: the study's verdict is over all those outcomes."""
+    """Each expectation is judged on each scene (or on the one its `scene` names); one that
+    names scene-qualified algorithms ("scene=cornell-box sampler=...") compares across scenes,
+    on the whole study's measurements. Every test is one family: the study's verdict is over
+    all those outcomes."""
     expectations = config.get("expectations") or []
+    across = [(index, e) for index, e in enumerate(expectations) if across_scenes(e)]
+    whole = study_measurements(store, study)
+    made_across = claims(whole, [e for _, e in across])
+    for claim, (index, _) in zip(made_across, across, strict=True):
+        claim.index = index
     per_scene, made_by_scene = {}, {}
     for scene in scenes:
         chosen = [(index, e) for index, e in enumerate(expectations)
-                  if e.get("scene", scene) == scene]
+                  if not across_scenes(e) and e.get("scene", scene) == scene]
         measurements = study_measurements(store, study, scene)
         made: list[Claim] = claims(measurements, [e for _, e in chosen])
         for claim, (index, _) in zip(made, chosen, strict=True):
@@ -98,7 +105,8 @@ def _suite_report(store: Store, study: str, config: JsonObject, scenes: list[str
             claim.why = f"{scene}: {claim.why or claim.kind}"
         per_scene[scene] = Report(measurements, [e for _, e in chosen])
         made_by_scene[scene] = made
-    outcomes = grade([claim for made in made_by_scene.values() for claim in made], alpha)
+    outcomes = grade([claim for made in made_by_scene.values() for claim in made]
+                     + made_across, alpha)
     start = 0
     for scene, made in made_by_scene.items():
         sub = per_scene[scene]
@@ -111,8 +119,13 @@ def _suite_report(store: Store, study: str, config: JsonObject, scenes: list[str
     baseline = found[0] if len(found) == 1 else None
     ranking = suite_ranking({s: r.measurements for s, r in per_scene.items()}, baseline) \
         if baseline else []
-    return Report(study_measurements(store, study), expectations, outcomes,
+    return Report(whole, expectations, outcomes,
                   study_verdict(outcomes) if outcomes else None, per_scene, baseline, ranking)
+
+
+def across_scenes(expectation: JsonObject) -> bool:
+    """Whether an expectation of a scene suite names scene-qualified algorithms."""
+    return str(expectation.get("algorithm", "")).startswith("scene=")
 
 
 def comparison_table(m: Measurements, axes: bool = False) -> Table:
@@ -275,11 +288,29 @@ def measured_tables(report: Report, with_equal_time: bool = True) -> list[Table]
 
 def expectation_table(report: Report) -> Table:
     columns = [Column("#", "index"), Column("expectation", "expectation"),
-               Column("grade", "grade"), Column("the numbers", "detail")]
+               Column("graded", "criterion"), Column("grade", "grade"),
+               Column("the numbers: each interval at the level it was decided at", "detail")]
     return Table("expectations", "Expectations",
-                 "Each of the config's expectations graded by runner/mcrt/verdict.py, with "
-                 "the numbers it rests on.", columns,
-                 [[o.index, o.why or o.kind, o.grade, o.detail] for o in report.outcomes])
+                 "Each of the config's expectations is a statistical test (runner/mcrt/verdict."
+                 "py, docs/studies.md): 'graded' says what decides it, the numbers give every "
+                 "point's estimate, its interval and the seeds it rests on. Holds: the interval "
+                 "is on the claimed side; does not hold: on the other; not settled: the data "
+                 "cannot decide.", columns,
+                 [[o.index, o.why or o.kind, o.criterion, o.grade, o.detail]
+                  for o in report.outcomes])
+
+
+def interval_table(report: Report) -> Table:
+    """One row per test of the verdict: the expectation, the point, the estimate and its
+    interval at the confidence Holm decided it at, the seeds, and the test's decision."""
+    keys = ["where", "against", "estimate", "low", "high", "confidence", "seeds", "decision"]
+    return Table("intervals", "Intervals", "Every test of every expectation: the estimate "
+                 "(a ratio mine / theirs, or a slope), its interval at the confidence it was "
+                 "decided at (family-wise over the study, Holm), the seeds it rests on, and "
+                 "whether it decided for the claim, against it, or neither.",
+                 [Column("#", "index")] + [Column(key, key) for key in keys],
+                 [[o.index, *[i[key] for key in keys]] for o in report.outcomes
+                  for i in o.intervals])
 
 
 def per_seed_table(m: Measurements) -> Table:
@@ -370,14 +401,14 @@ def format_csv(report: Report, per_seed: bool = False) -> str:
         tables = [t for t in (comparison_table(m, axes=True), suite_table(report),
                               slope_table(m), cost_table(m), equal_time_table(m),
                               bias_table(report)) if t]
-        tables += [expectation_table(report)] if report.outcomes else []
+        tables += [interval_table(report), expectation_table(report)] if report.outcomes else []
     for index, table in enumerate(tables):
         if index:
             writer.writerow([])
         writer.writerow([column.key for column in table.columns])
         writer.writerows([[_csv_value(v) for v in row] for row in table.rows])
         if table.id == "expectations":
-            writer.writerow(["verdict", "", report.verdict, ""])
+            writer.writerow(["verdict", "", "", report.verdict, ""])
     return buffer.getvalue()
 
 

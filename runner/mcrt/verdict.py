@@ -72,6 +72,16 @@ class Test:
     statistic: LogRatio | BandTest
     claimed_lower: bool = True   # a ratio's claim: below 1 (or above)
     level: float = math.nan      # what Holm decides it at
+    log_scale: bool = False      # a band test of a log ratio: shown as ratios
+
+    def value(self) -> float:
+        s = self.statistic
+        estimate = s.ratio if isinstance(s, LogRatio) else s.estimate
+        return math.exp(estimate) if self.log_scale else estimate
+
+    def interval(self) -> tuple[float, float]:
+        low, high = self.statistic.interval(self.level)
+        return (math.exp(low), math.exp(high)) if self.log_scale else (low, high)
 
     def side(self) -> str:
         if isinstance(self.statistic, BandTest):
@@ -84,11 +94,11 @@ class Test:
         return s.seeds if isinstance(s, LogRatio) else int(round(s.dof)) + 1
 
     def interval_text(self) -> str:
-        low, high = self.statistic.interval(self.level)
+        low, high = self.interval()
         confidence = f"{100 * (1 - self.level):.4g} %"
-        if isinstance(self.statistic, BandTest):
-            return f"{self.statistic.estimate:.3f} [{low:.3f}, {high:.3f}] ({confidence})"
-        return f"{self.statistic.ratio:.3g} [{low:.3g}, {high:.3g}] ({confidence})"
+        if isinstance(self.statistic, BandTest) and not self.log_scale:
+            return f"{self.value():.3f} [{low:.3f}, {high:.3f}] ({confidence})"
+        return f"{self.value():.4g} [{low:.4g}, {high:.4g}] ({confidence})"
 
     def seeds_needed(self) -> float:
         """The seeds that would decide this test with PLANNING_POWER at its level, if its
@@ -193,7 +203,10 @@ def _ratio_of(measurements: Measurements, algorithm: str, other: str, spp: int, 
 
 
 def _spp_points(measurements: Measurements, algorithm: str, rivals: list[str], metric: str,
-                spp_filter: Collection[int] | None, claimed_lower: bool) -> list[Point]:
+                spp_filter: Collection[int] | None, claimed_lower: bool,
+                within: list[float] | None = None) -> list[Point]:
+    """A ratio test per spp and rival; with `within`, an equivalence test of the ratio in
+    [low, high] instead of a side of 1."""
     mine = _cells_by_spp(measurements, algorithm, spp_filter)
     theirs = [_cells_by_spp(measurements, rival, spp_filter) for rival in rivals]
     points = []
@@ -205,8 +218,10 @@ def _spp_points(measurements: Measurements, algorithm: str, rivals: list[str], m
                                 note=f"no {metric} on two or more seeds of each side, or one "
                                      f"that is not positive"))
             continue
-        points.append(Point(f"{spp} spp", [Test(r, claimed_lower) for r in ratios if r],
-                            rivals if len(rivals) > 1 else [], cells))
+        tests = [Test(r, claimed_lower) if within is None else Test(
+            BandTest(r.estimate, r.standard_error, r.dof, math.log(within[0]),
+                     math.log(within[1])), log_scale=True) for r in ratios if r]
+        points.append(Point(f"{spp} spp", tests, rivals if len(rivals) > 1 else [], cells))
     return points
 
 
@@ -214,13 +229,19 @@ def _compare(measurements: Measurements, e: JsonObject) -> Claim:
     metric = e.get("metric") or measurements.metric
     claim = Claim(0, "compare", "", "")
     claim.subject = f"{metric} of {e['algorithm']} / {e['than']}"
+    within = e.get("within")
     claim.points = _spp_points(measurements, e["algorithm"], [e["than"]], metric, e.get("spp"),
-                               e["is"] == "lower")
-    claim.criterion = (f"at each spp, the interval of the ratio of {metric} (mean of per-seed "
-                       f"log ratios where seeds are shared) below 1 "
-                       f"{'holds' if e['is'] == 'lower' else 'does not hold'}, above 1 "
-                       f"{'does not hold' if e['is'] == 'lower' else 'holds'}, containing 1 is "
-                       f"not settled")
+                               e.get("is") == "lower", within)
+    ratio = (f"at each spp, the interval of the ratio of {metric} (mean of per-seed log ratios "
+             f"where seeds are shared)")
+    if within:
+        claim.criterion = (f"{ratio} inside [{within[0]:g}, {within[1]:g}] holds, wholly "
+                           f"outside does not hold, across an end is not settled")
+    else:
+        lower = e["is"] == "lower"
+        claim.criterion = (f"{ratio} below 1 {'holds' if lower else 'does not hold'}, above 1 "
+                           f"{'does not hold' if lower else 'holds'}, containing 1 is not "
+                           f"settled")
     return claim
 
 
@@ -470,20 +491,17 @@ def grade(made: list[Claim], alpha: float) -> list[Outcome]:
         detail = (f"{claim.subject}, {_seeds_text(own)}: "
                   + "; ".join(point.text() for point in claim.points)
                   + f" — {tally or 'no points'} of {len(claim.points)}")
-        estimates = [t.statistic.ratio if isinstance(t.statistic, LogRatio)
-                     else t.statistic.estimate for t in own]
+        estimates = [t.value() for t in own]
         noun = "slope" if claim.kind == "slope" else "ratio"
         short = (f"{noun} {_span(estimates)} ({counts[HOLDS]}/{len(claim.points)} hold, "
                  f"{counts[NOT_SETTLED]} not settled)")
         intervals: list[JsonObject] = []
         for point in claim.points:
             for i, test in enumerate(point.tests):
-                low, high = test.statistic.interval(test.level)
-                value = (test.statistic.ratio if isinstance(test.statistic, LogRatio)
-                         else test.statistic.estimate)
+                low, high = test.interval()
                 intervals.append({"where": point.where,
                                   "against": point.labels[i] if point.labels else "",
-                                  "estimate": value, "low": low, "high": high,
+                                  "estimate": test.value(), "low": low, "high": high,
                                   "confidence": 1 - test.level, "seeds": test.seeds,
                                   "decision": test.side()})
         outcomes.append(Outcome(
