@@ -337,9 +337,11 @@ def _slope(measurements: Measurements, e: JsonObject) -> Claim:
         claim.fixed = (NOT, f"{algorithm}: {note}", "—")
         return claim
     where = f"N {fitted.spp_range[0]}..{fitted.spp_range[1]}"
-    if not fitted.standard_error > 0 or fitted.seeds < 2:
+    if fitted.seeds < 2:
         claim.points = [Point(where, [], cells=cells, note="fewer than two seeds fitted")]
         return claim
+    # Seeds whose slopes do not differ (a deterministic sampler: every seed the same points)
+    # give the slope exactly: a standard error of 0 decides by the estimate alone.
     claim.points = [Point(where, [Test(BandTest(fitted.slope, fitted.standard_error,
                                                 fitted.seeds - 1, low, high))], cells=cells)]
     return claim
