@@ -262,6 +262,59 @@ MIGRATIONS: list[str | Callable[[sqlite3.Connection], None]] = [
       started_at REAL NOT NULL,
       UNIQUE (study_id, job_identity, repeat));
     """,
+    # 7 -> 8: a study's design as it was fixed (docs/studies.md): its registered expectations,
+    # the looks at its seeds, the reference sizes its pilot chose. Keyed by the study's name,
+    # so a replaced or removed study keeps its history; `design` is the digest of what the
+    # looks and sizes were decided for (study_design.design_key). A reference grown from a
+    # smaller one shares its first chunks, so a chunk job may belong to several references.
+    """
+    CREATE TABLE study_registrations (
+      id INTEGER PRIMARY KEY,
+      study TEXT NOT NULL,
+      digest TEXT NOT NULL,
+      registration_json TEXT NOT NULL,
+      results_before INTEGER NOT NULL,
+      recorded_at REAL NOT NULL);
+    CREATE TABLE seed_looks (
+      study TEXT NOT NULL,
+      design TEXT NOT NULL,
+      look INTEGER NOT NULL,
+      seeds INTEGER NOT NULL,
+      undecided INTEGER NOT NULL,
+      added INTEGER NOT NULL,
+      decided_at REAL NOT NULL,
+      PRIMARY KEY (study, design, look));
+    CREATE TABLE seed_look_cells (
+      study TEXT NOT NULL,
+      design TEXT NOT NULL,
+      look INTEGER NOT NULL,
+      scene TEXT NOT NULL,
+      algorithm TEXT NOT NULL,
+      spp INTEGER NOT NULL,
+      seeds INTEGER NOT NULL,
+      PRIMARY KEY (study, design, look, scene, algorithm, spp));
+    CREATE TABLE reference_sizes (
+      study TEXT NOT NULL,
+      design TEXT NOT NULL,
+      smallest TEXT NOT NULL,
+      spp INTEGER NOT NULL,
+      chunks INTEGER NOT NULL,
+      noise REAL,
+      smallest_mse REAL,
+      predicted_spp REAL,
+      capped INTEGER NOT NULL,
+      decided_at REAL NOT NULL,
+      PRIMARY KEY (study, design, smallest));
+    CREATE TABLE reference_chunks_new (
+      reference_id INTEGER NOT NULL REFERENCES reference_images(id),
+      chunk_index INTEGER NOT NULL,
+      job_id INTEGER NOT NULL REFERENCES jobs(id),
+      spp INTEGER NOT NULL,
+      PRIMARY KEY (reference_id, chunk_index));
+    INSERT INTO reference_chunks_new SELECT * FROM reference_chunks;
+    DROP TABLE reference_chunks;
+    ALTER TABLE reference_chunks_new RENAME TO reference_chunks;
+    """,
 ]
 SCHEMA_VERSION = len(MIGRATIONS)
 
@@ -622,7 +675,8 @@ class Store:
     def reference(self, reference_id: int) -> sqlite3.Row:
         return self.query("SELECT id, identity, recipe_json, image_key_json, spp, chunks, "
                           "mcrt_located(path) AS path, checksum, noise_variance, render_s, "
-                          "merged_at FROM reference_images WHERE id = ?", (reference_id,))[0]
+                          "merged_at, noise_variance_masked FROM reference_images "
+                          "WHERE id = ?", (reference_id,))[0]
 
     def result_image(self, job_id: int) -> sqlite3.Row | None:
         rows = self.query("SELECT mcrt_located(image_path) AS image_path, image_checksum "
@@ -693,6 +747,88 @@ class Store:
             "FROM study_jobs s JOIN studies t ON t.id = s.study_id "
             "JOIN jobs j ON j.id = s.job_id JOIN integration_results i ON i.job_id = j.id "
             "WHERE t.name = ? AND j.status = 'done' ORDER BY s.algorithm, s.spp, s.seed", (name,))
+
+    def job_results(self, job_ids: list[int]) -> list[sqlite3.Row]:
+        """The errors of finished jobs by id (a reference pilot's, study_design.py)."""
+        rows: list[sqlite3.Row] = []
+        for start in range(0, len(job_ids), 500):   # SQLite's bound-parameter limit
+            batch = job_ids[start:start + 500]
+            rows += self.query(f"SELECT job_id, rmse, rmse_masked, rmse_display, rel_mse, mae, "
+                               f"render_s FROM results WHERE job_id IN "
+                               f"({', '.join('?' * len(batch))})", batch)
+        return rows
+
+    # ---- a study's design: registration, seed looks, reference sizes (study_design.py) ------
+
+    def study_renderer_versions(self, study: str) -> list[str]:
+        """The renderer versions of the study's linked jobs (one, unless mid-change)."""
+        return [row["renderer_version"] for row in self.query(
+            "SELECT DISTINCT j.renderer_version FROM study_jobs s JOIN studies t ON "
+            "t.id = s.study_id JOIN jobs j ON j.id = s.job_id WHERE t.name = ? ORDER BY 1",
+            (study,))]
+
+    def registrations(self, study: str) -> list[sqlite3.Row]:
+        """The study's registered expectations, oldest first: one row per distinct change."""
+        return self.query("SELECT digest, registration_json, results_before, recorded_at "
+                          "FROM study_registrations WHERE study = ? ORDER BY id", (study,))
+
+    def register(self, study: str, digest: str, registration_json: str) -> bool:
+        """Records the registration unless it is the study's latest already; with it how many
+        of the study's jobs were done then. True when a row was added."""
+        with self.transaction() as db:
+            latest = db.execute("SELECT digest FROM study_registrations WHERE study = ? "
+                                "ORDER BY id DESC LIMIT 1", (study,)).fetchone()
+            if latest is not None and latest["digest"] == digest:
+                return False
+            done = db.execute("SELECT COUNT(*) AS n FROM study_jobs s JOIN studies t ON "
+                              "t.id = s.study_id JOIN jobs j ON j.id = s.job_id WHERE "
+                              "t.name = ? AND j.status = 'done'", (study,)).fetchone()["n"]
+            db.execute("INSERT INTO study_registrations (study, digest, registration_json, "
+                       "results_before, recorded_at) VALUES (?, ?, ?, ?, ?)",
+                       (study, digest, registration_json, done, time.time()))
+            return True
+
+    def seed_looks(self, study: str, design: str) -> list[sqlite3.Row]:
+        return self.query("SELECT look, seeds, undecided, added, decided_at FROM seed_looks "
+                          "WHERE study = ? AND design = ? ORDER BY look", (study, design))
+
+    def seed_look_cells(self, study: str, design: str) -> list[sqlite3.Row]:
+        return self.query("SELECT look, scene, algorithm, spp, seeds FROM seed_look_cells "
+                          "WHERE study = ? AND design = ? ORDER BY look, scene, algorithm, spp",
+                          (study, design))
+
+    def record_look(self, study: str, design: str, look: int, seeds: int, undecided: int,
+                    cells: list[tuple[str, str, int, int]]) -> None:
+        """One look's decision: the (scene, algorithm, spp, seeds from now on) cells it grew.
+        INSERT OR IGNORE: two runners deciding the same look keep the first decision."""
+        with self.transaction() as db:
+            if db.execute("SELECT 1 FROM seed_looks WHERE study = ? AND design = ? AND look = ?",
+                          (study, design, look)).fetchone():
+                return
+            db.execute("INSERT INTO seed_looks (study, design, look, seeds, undecided, added, "
+                       "decided_at) VALUES (?, ?, ?, ?, ?, ?, ?)",
+                       (study, design, look, seeds, undecided, len(cells), time.time()))
+            db.executemany("INSERT OR IGNORE INTO seed_look_cells (study, design, look, scene, "
+                           "algorithm, spp, seeds) VALUES (?, ?, ?, ?, ?, ?, ?)",
+                           [(study, design, look, *cell) for cell in cells])
+
+    def reference_sizes(self, study: str, design: str) -> list[sqlite3.Row]:
+        return self.query("SELECT smallest, spp, chunks, noise, smallest_mse, predicted_spp, "
+                          "capped, decided_at FROM reference_sizes WHERE study = ? AND "
+                          "design = ? ORDER BY smallest", (study, design))
+
+    def record_reference_size(self, study: str, design: str, smallest: str, spp: int,
+                              chunks: int, noise: float | None, smallest_mse: float | None,
+                              predicted_spp: float | None, capped: bool) -> None:
+        """The spp a pilot chose for the reference whose smallest form has identity
+        `smallest`; the first decision stays (INSERT OR IGNORE)."""
+        with self.transaction() as db:
+            db.execute("INSERT OR IGNORE INTO reference_sizes (study, design, smallest, spp, "
+                       "chunks, noise, smallest_mse, predicted_spp, capped, decided_at) "
+                       "VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?)",
+                       (study, design, smallest, spp, chunks, noise, smallest_mse,
+                        predicted_spp, int(capped), time.time()))
+
     # ---- cost timings (runner/mcrt/cost.py) -------------------------------------------------
 
     def costs_complete(self, study_id: int, identities: list[str], repeats: int) -> bool:
