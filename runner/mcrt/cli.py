@@ -108,11 +108,13 @@ def command_write_up(args: argparse.Namespace) -> None:
 
 
 def command_plan(args: argparse.Namespace) -> None:
-    from .study_run import format_seconds, summarize_plan
+    from .settling import current_design, plan_lines
+    from .study_run import format_seconds, replan, summarize_plan
 
     plan, _ = _load_plan(args)
     # Reads only: `mcrt plan` changes nothing on disk (`mcrt run` records the plan).
     store = _open_store(args, read_only=True) if Path(args.db).exists() else None
+    plan = replan(plan, current_design(store, plan))   # the looks' seeds, the sized references
     clash = store and _name_clash(store, plan.study)
     if clash:
         print(f"note: {clash}; `mcrt run` needs --replace", file=sys.stderr)
@@ -125,6 +127,8 @@ def command_plan(args: argparse.Namespace) -> None:
     print(f"references: {len(plan.references)}, reference samples left: "
           f"{summary.reference_samples_left}")
     print(f"estimated time on {workers} workers: {format_seconds(summary.estimated_s)} ({basis})")
+    for line in plan_lines(store, plan):
+        print(line)
 
 
 def _name_clash(store: "Store", study: "Study | IntegrationStudy") -> str | None:
@@ -165,7 +169,9 @@ def command_run(args: argparse.Namespace) -> int:
     from .cost import measure_costs
     from .executors import make_executor
     from .report import FORMATS, build_report, format_verdict
-    from .study_run import RunOptions, StudyRunner, write_plan
+    from .settling import current_design, run_study
+    from .study_design import register
+    from .study_run import RunOptions, StudyRunner, replan, write_plan
     from .worker import stop_running_renders
 
     plan, renderer = _load_plan(args)
@@ -174,6 +180,9 @@ def command_run(args: argparse.Namespace) -> int:
     if clash and not args.replace:
         _fail(args.config, [clash + "; pass --replace to replace it (its rendered results stay "
                             "and are reused), or give this config another name"])
+    # Before anything renders: the expectations are on record before their results.
+    register(store, plan.study.name, plan.study.raw)
+    plan = replan(plan, current_design(store, plan))
     write_plan(store, plan)
     try:
         executor = make_executor(args.executor, args.jobs, args.scheduler, args.worker_wait)
@@ -181,7 +190,8 @@ def command_run(args: argparse.Namespace) -> int:
         _fail("--executor", [str(error)])
     options = RunOptions(str(renderer), args.retry, args.timeout, progress=not args.quiet)
     try:
-        StudyRunner(store, ResultsFolder(args.db), executor, options).run(plan)
+        plan = run_study(store, StudyRunner(store, ResultsFolder(args.db), executor, options),
+                         plan)
     except KeyboardInterrupt:
         # Every finished job is recorded; the ones in hand are claimed by a process that is
         # gone, so the rerun takes them at once.

@@ -35,6 +35,8 @@ RUNNER_OWNED = {"threads": "set by the runner (one thread per job)",
                 "reference": "set by the runner from the study's `reference`",
                 "seed": "set from the study's `seeds`"}
 MAX_SPP = 1048576
+# The most seeds a range of seeds may grow to (docs/config.md, "Seeds sized to settle").
+MAX_SEEDS = 1024
 DEFAULT_SEED_BASE = 1_000_000   # reference chunk seeds start here, far from study seeds
 NAME_PATTERN = re.compile(r"^[a-z0-9][a-z0-9._-]{0,63}$")
 
@@ -201,6 +203,10 @@ class ReferenceRecipe:
     chunks: int
     seed_base: int
     scene: str | None = None   # absolute path of the scene it renders, when not the job's
+    # reference.spp as a range (min, max): `spp` is then the min, which a pilot may grow by
+    # powers of two, chunks with it (docs/config.md, "References sized by what they must
+    # resolve"). Not in as_json: a grown recipe is another spp and chunk count.
+    spp_range: tuple[int, int] | None = None
 
     def as_json(self) -> JsonObject:
         """The recipe as identities and the store see it; `scene` is not in it: the reference's
@@ -232,6 +238,8 @@ class Study:
     raw: JsonObject = field(repr=False)
     cost: CostRecipe | None = None
     metric: str = DEFAULT_RANKING_METRIC
+    # (min, max) of a range of seeds: `seeds` is then the first look's, 0..min-1.
+    seed_range: tuple[int, int] | None = None
 
     @property
     def scene(self) -> SceneBundle:
@@ -350,7 +358,27 @@ def _fragment_paths(fragment: JsonObject, prefix: str = "") -> Iterator[str]:
         yield f"{prefix}{key}"
 
 
+def _check_seed_range(seeds: JsonObject, seed_base: int, errors: list[str]) -> list[int]:
+    """{"min": a, "max": b}: seeds 0..a-1 at the first look, up to 0..b-1 at the last."""
+    for key in sorted(set(seeds) - {"min", "max"}):
+        errors.append(f"seeds.{key}: unknown key (a range of seeds has min and max)")
+    low: Json = seeds.get("min")
+    high: Json = seeds.get("max")
+    limit = min(MAX_SEEDS, seed_base)
+    if not (_is_int(low) and 2 <= low <= limit):
+        errors.append(f"seeds.min: expected an integer in 2..{limit} (two seeds at least: an "
+                      f"interval needs a spread), got {_describe(low)}")
+        return []
+    if not (_is_int(high) and low <= high <= limit):
+        errors.append(f"seeds.max: expected an integer in seeds.min..{limit} ({MAX_SEEDS} at "
+                      f"most, and below reference.seed_base), got {_describe(high)}")
+        return []
+    return list(range(low))
+
+
 def _check_seeds(seeds: Json, seed_base: int, errors: list[str]) -> list[int]:
+    if isinstance(seeds, dict):
+        return _check_seed_range(seeds, seed_base, errors)
     if not (isinstance(seeds, list) and seeds):
         errors.append(f"seeds: expected a non-empty list of integers >= 0, got {_describe(seeds)}")
         return []
@@ -377,7 +405,12 @@ def _check_reference(reference: Json, config_path: Path, scenes: dict[str, Scene
     chunks = reference.get("chunks", 2)
     sampler = reference.get("sampler", {"type": "independent"})
     seed_base = reference.get("seed_base", DEFAULT_SEED_BASE)
-    _check_spp("reference.spp", spp, errors)
+    spp_range = None
+    if isinstance(spp, dict):
+        spp_range = _check_reference_spp_range(spp, chunks, errors)
+        spp = spp_range[0] if spp_range else None
+    else:
+        _check_spp("reference.spp", spp, errors)
     # Two chunks at least: the reference's own noise is estimated from their spread.
     if not (_is_int(chunks) and 2 <= chunks <= 1024):
         errors.append(f"reference.chunks: expected an integer in 2..1024, got {_describe(chunks)}")
@@ -396,7 +429,26 @@ def _check_reference(reference: Json, config_path: Path, scenes: dict[str, Scene
         bundles = check_scenes([("reference.scene", scene)], config_path, errors)
         scenes.update(bundles)
         scene = next(iter(bundles), None)
-    return ReferenceRecipe(spp, sampler, chunks, seed_base, scene)
+    return ReferenceRecipe(spp, sampler, chunks, seed_base, scene, spp_range)
+
+
+def _check_reference_spp_range(spp: JsonObject, chunks: Json, errors: list[str]
+                               ) -> tuple[int, int] | None:
+    """{"min": a, "max": b}: the reference starts at a spp and grows, chunks with it, so a must
+    split evenly into the chunks (a grown reference reuses the smaller one's chunks)."""
+    for key in sorted(set(spp) - {"min", "max"}):
+        errors.append(f"reference.spp.{key}: unknown key (a range of spp has min and max)")
+    low: Json = spp.get("min")
+    high: Json = spp.get("max")
+    count = len(errors)
+    _check_spp("reference.spp.min", low, errors)
+    if len(errors) == count and not (_is_int(high) and low <= high <= MAX_SPP):
+        errors.append(f"reference.spp.max: expected an integer in reference.spp.min.."
+                      f"{MAX_SPP}, got {_describe(high)}")
+    if len(errors) == count and _is_int(chunks) and chunks >= 1 and low % chunks:
+        errors.append(f"reference.spp.min: {low} does not split evenly into {chunks} chunks "
+                      f"(reference.chunks); a grown reference keeps the chunks' spp")
+    return (low, high) if len(errors) == count else None
 
 
 def _baseline_errors(baseline: Json, algorithm_keys: list[str], suite: bool) -> list[str]:
@@ -541,8 +593,10 @@ def parse_study(raw: JsonObject, config_path: Path) -> Study:
     if errors:
         raise ConfigError(errors)
     assert reference is not None   # else _check_reference reported it
+    seed_range = ((raw["seeds"]["min"], raw["seeds"]["max"]) if isinstance(raw["seeds"], dict)
+                  else None)
     return Study(raw["name"], raw["claim"], config_path, base_job, axes, variants, seeds, reference,
-                 algorithm_keys, scenes, raw, cost, metric)
+                 algorithm_keys, scenes, raw, cost, metric, seed_range)
 
 
 def _check_study_scenes(base_job: JsonObject, axes: dict[str, list[Json]], config_path: Path,

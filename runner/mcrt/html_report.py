@@ -126,8 +126,10 @@ def _verdict(report: Report) -> str:
     """The verdict and every expectation's grade and numbers (runner/mcrt/verdict.py)."""
     if not report.verdict:
         return '<p class="verdict none">no verdict: the config has no expectations</p>'
+    design = "".join(f'<p class="design">{html.escape(line)}</p>'
+                     for line in (report.design.lines() if report.design else []))
     return (f'<p class="verdict">Verdict: <strong>{html.escape(report.verdict)}</strong></p>'
-            + _table(expectation_table(report)))
+            + design + _table(expectation_table(report)))
 
 
 def _plot_figures(plot_paths: list[Path]) -> str:

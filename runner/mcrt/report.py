@@ -11,6 +11,7 @@ from dataclasses import asdict, dataclass, field
 from .canonical import Json, JsonObject
 from .measurements import Measurements, common_times, study_measurements, study_scenes
 from .store import Store
+from .study_design import StudyDesign, study_design
 from .suites import SuiteRow, baseline_algorithms, suite_ranking
 from .verdict import (
     DEFAULT_POWER,
@@ -57,6 +58,8 @@ class Report:
     scenes: dict[str, "Report"] = field(default_factory=dict)
     baseline: str | None = None
     ranking: list[SuiteRow] = field(default_factory=list)
+    # Its registration, looks and reference sizes (study_design.py); None: not from a store.
+    design: StudyDesign | None = None
 
     @property
     def study(self) -> str:
@@ -78,8 +81,11 @@ def build_report(store: Store, study: str) -> Report:
     scenes = study_scenes(store, study)
     alpha = family_alpha(config)
     if len(scenes) < 2:
-        return judged(study_measurements(store, study), config.get("expectations"), alpha)
-    return _suite_report(store, study, config, scenes, alpha)
+        report = judged(study_measurements(store, study), config.get("expectations"), alpha)
+    else:
+        report = _suite_report(store, study, config, scenes, alpha)
+    report.design = study_design(store, study, config, alpha)
+    return report
 
 
 def _suite_report(store: Store, study: str, config: JsonObject, scenes: list[str],
@@ -344,6 +350,8 @@ def format_markdown(report: Report, per_seed: bool = False) -> str:
     lines = [f"# Study `{m.study}`", "", f"Claim: {m.claim}", ""]
     if report.verdict:
         lines += [f"**Verdict: {report.verdict}.**", ""]
+    if report.design:
+        lines += [*report.design.lines(), ""]
     tables = [per_seed_table(m)] if per_seed else report_tables(report)
     for table in tables:
         lines += markdown_section(table)
@@ -404,6 +412,8 @@ def format_json(report: Report, per_seed: bool = False) -> str:
                 "expectations": [asdict(o) for o in report.outcomes],
                 "status_counts": m.status_counts, "failures": m.failures,
                 "warnings": m.warnings}
+    if report.design:
+        document["design"] = report.design.as_json()
     if per_seed:
         document["per_seed"] = _records(per_seed_table(m))
     else:

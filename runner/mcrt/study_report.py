@@ -24,6 +24,7 @@ from .report import (
 )
 from .store import Store
 from .studies import integration_study, measurements_of
+from .study_design import study_design
 from .verdict import HOLDS, NOT, NOT_SETTLED, PART, Outcome, family_alpha
 
 MARKS = {HOLDS: "✓", PART: "~", NOT: "✗", NOT_SETTLED: "?"}   # per expectation in the index
@@ -76,7 +77,9 @@ def _measured(store: Store, study_name: str, config: JsonObject,
     plots = [plot.plot_convergence(integrate_study.for_integrand(measurements, study, name),
                                    folder / f"{study_name}-{name}-rmse-vs-n.png", "N points")
              for name in dict.fromkeys(config["integrands"])]
-    return judged(measurements, config["expectations"], family_alpha(config)), plots
+    report = judged(measurements, config["expectations"], family_alpha(config))
+    report.design = study_design(store, study_name, config, family_alpha(config))
+    return report, plots
 
 
 def write_study_report(store: Store, study_name: str, folder: Path, renderer_version: str,
@@ -94,6 +97,7 @@ def write_study_report(store: Store, study_name: str, folder: Path, renderer_ver
     notes = job_notes(m)
     lines = [f"# Study `{study_name}`", "", f"**Claim.** {config['claim']}", "",
              f"**Verdict: {report.verdict}.**", "",
+             *([*report.design.lines(), ""] if report.design else []),
              *_verdict_section(report, config.get("reading", "")),
              *[line for table in tables for line in markdown_section(table)],
              notes[0], *[f"- {note}" for note in notes[1:]], "",

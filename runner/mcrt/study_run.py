@@ -23,6 +23,7 @@ from .config import IntegrationStudy, ReferenceRecipe, Study
 from .executors import Executor
 from .integrate_study import IntegrationTask, expand_points, run_integration_task
 from .jobs import PlannedJob, expand_jobs, job_identity
+from .measurements import scene_label
 from .paths import ResultsFolder, ResultsUnwritable, publish_bytes
 from .references import ReferencePlan, merge_reference, plan_reference
 from .store import Store, runner_token
@@ -41,6 +42,15 @@ def _fit_job_time(timings: list[tuple[int, float]]) -> tuple[float, float]:
 
 
 @dataclass
+class Design:
+    """What the store decided for a study's jobs beyond its config (study_design.py, settling.py):
+    the spp of each sized reference, by the identity of its smallest form (reference.spp.min),
+    and the seeds of each cell the looks grew, by (scene file stem, algorithm, spp)."""
+    reference_spp: dict[str, int] = field(default_factory=dict)
+    seed_counts: dict[tuple[str, str, int], int] = field(default_factory=dict)
+
+
+@dataclass
 class PlannedStudy:
     study: Study | IntegrationStudy
     renderer_version: str
@@ -50,6 +60,12 @@ class PlannedStudy:
     duplicates: int = 0
     job_ids: dict[str, int] = field(default_factory=dict)        # identity -> jobs.id
     reference_ids: dict[str, int] = field(default_factory=dict)  # identity -> reference_images.id
+    # The first look's canonical jobs and the canonical recipe, which `replan` builds from.
+    expanded: list[PlannedJob] = field(default_factory=list)
+    recipe: ReferenceRecipe | None = None
+    design: Design = field(default_factory=Design)
+    # identity of each planned reference -> the identity of its smallest form
+    smallest: dict[str, str] = field(default_factory=dict)
 
     @property
     def scene_digest(self) -> str:
@@ -71,24 +87,67 @@ def _canonical_recipe(study: Study, canonicalize: Canonicalizer) -> ReferenceRec
 
 
 def plan_study(study: Study | IntegrationStudy, renderer_version: str,
-               canonicalize: Canonicalizer) -> PlannedStudy:
+               canonicalize: Canonicalizer, design: Design | None = None) -> PlannedStudy:
     if isinstance(study, IntegrationStudy):
         return _plan_integration(study, renderer_version)
+    return _planned(study, renderer_version, expand_jobs(study, canonicalize),
+                    _canonical_recipe(study, canonicalize), design or Design())
+
+
+def replan(plan: PlannedStudy, design: Design) -> PlannedStudy:
+    """The same study with another design (grown references, more seeds), without asking the
+    renderer again."""
+    if not isinstance(plan.study, Study) or plan.recipe is None:
+        return plan
+    return _planned(plan.study, plan.renderer_version, plan.expanded, plan.recipe, design)
+
+
+def grown_recipe(recipe: ReferenceRecipe, spp: int) -> ReferenceRecipe:
+    """The recipe at `spp` (a power-of-two multiple of its own): more chunks of the same spp,
+    so chunk i is the same job, and the smaller reference's chunks are reused."""
+    return replace(recipe, spp=spp, chunks=recipe.chunks * spp // recipe.spp)
+
+
+def _with_more_seeds(study: Study, expanded: list[PlannedJob],
+                     counts: dict[tuple[str, str, int], int]) -> list[PlannedJob]:
+    """The first look's jobs, and after each cell's last seed the seeds its looks added."""
+    if not counts or study.seed_range is None:
+        return expanded
+    first = len(study.seeds)
+    jobs = []
+    for planned in expanded:
+        jobs.append(planned)
+        if planned.seed == study.seeds[-1]:
+            wanted = counts.get((scene_label(planned.job), planned.algorithm, planned.spp), first)
+            jobs += [replace(planned, job=dict(planned.job, seed=seed), seed=seed)
+                     for seed in range(first, wanted)]
+    return jobs
+
+
+def _planned(study: Study, renderer_version: str, expanded: list[PlannedJob],
+             recipe: ReferenceRecipe, design: Design) -> PlannedStudy:
     jobs: list[tuple[PlannedJob, str, ReferencePlan | None]] = []
     references: dict[str, ReferencePlan] = {}
+    smallest: dict[str, str] = {}
     seen: set[str] = set()
-    expanded = expand_jobs(study, canonicalize)
-    recipe = _canonical_recipe(study, canonicalize)
-    for planned in expanded:
+    every = _with_more_seeds(study, expanded, design.seed_counts)
+    for planned in every:
         scene_digest = study.scene_of(planned.job).digest
         reference_digest = study.scenes[recipe.scene].digest if recipe.scene else scene_digest
         reference = plan_reference(planned.job, reference_digest, recipe, renderer_version)
+        first_identity = reference.identity
+        sized = design.reference_spp.get(first_identity, recipe.spp)
+        if sized != recipe.spp:
+            reference = plan_reference(planned.job, reference_digest,
+                                       grown_recipe(recipe, sized), renderer_version)
         references.setdefault(reference.identity, reference)
+        smallest[reference.identity] = first_identity
         identity = job_identity(planned.job, scene_digest, renderer_version, reference.identity)
         if identity not in seen:
             seen.add(identity)
             jobs.append((planned, identity, reference))
-    return PlannedStudy(study, renderer_version, jobs, references, len(expanded) - len(jobs))
+    return PlannedStudy(study, renderer_version, jobs, references, len(every) - len(jobs),
+                        expanded=expanded, recipe=recipe, design=design, smallest=smallest)
 
 
 def _plan_integration(study: IntegrationStudy, renderer_version: str) -> PlannedStudy:
@@ -134,15 +193,18 @@ def _chunk_identity(plan: PlannedStudy, reference: ReferencePlan, chunk_index: i
     return job_identity(chunk, plan.scene_digest_of(chunk), plan.renderer_version, None)
 
 
-def write_plan(store: Store, plan: PlannedStudy) -> int:
-    """Records the study, its jobs, references and chunks (idempotent); returns the study id."""
+def write_plan(store: Store, plan: PlannedStudy, link: bool = True) -> int | None:
+    """Records the study, its jobs, references and chunks (idempotent); returns the study id.
+    Without `link` (a reference pilot, settling.py) the jobs and references only: the study's
+    own row and its jobs stay as they are."""
     with stop_if_unwritable(store, plan.study.name):
-        return _write_plan(store, plan)
+        return _write_plan(store, plan, link)
 
 
-def _write_plan(store: Store, plan: PlannedStudy) -> int:
+def _write_plan(store: Store, plan: PlannedStudy, link: bool) -> int | None:
     study = plan.study
-    study_id = store.upsert_study(study.name, study.claim, study.raw, str(study.path))
+    study_id = (store.upsert_study(study.name, study.claim, study.raw, str(study.path))
+                if link else None)
     with store.transaction() as db:
         for identity, reference in plan.references.items():
             reference_id = store.add_reference(db, identity, reference.recipe.as_json(),
@@ -166,7 +228,8 @@ def _write_plan(store: Store, plan: PlannedStudy) -> int:
                                 else plan.reference_ids[job_reference.identity])
             links.append((job_id, linked_reference,
                           planned.variant, planned.algorithm, planned.spp, planned.seed))
-        store.replace_study_links(db, study_id, links)
+        if study_id is not None:
+            store.replace_study_links(db, study_id, links)
     return study_id
 
 

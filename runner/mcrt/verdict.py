@@ -54,6 +54,9 @@ from .measurements import (
     seed_values,
 )
 
+# The grading method's name and version, part of a study's pre-registration (study_design.py):
+# raise it whenever the same results could be graded differently.
+METHOD = "holm-intervals-1"
 HOLDS, PART, NOT = "holds", "holds only in part", "does not hold here"
 NOT_SETTLED = "not settled"
 # Defaults of an `unbiased` expectation: the largest bias the claim tolerates, in % of the
