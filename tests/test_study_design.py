@@ -119,7 +119,7 @@ def test_a_decided_expectation_stops_at_the_first_look(mcrt):
                                            "integrator.nee=false": 4}
     assert mcrt.rows("SELECT look, seeds, undecided, added FROM seed_looks") == [(0, 4, 0, 0)]
     plan = mcrt.run("plan", mcrt.write_config(config)).stdout
-    assert "[0] NEE lowers the error: holds on 4 seeds paired" in plan
+    assert "[0] NEE lowers the error: holds (4 seeds paired)" in plan
 
 
 def _sigint_default() -> None:

@@ -40,7 +40,7 @@ from .study_design import (
     reference_sizes,
 )
 from .study_run import Design, PlannedStudy, StudyRunner, replan, write_plan
-from .verdict import HOLDS, NOT, NOT_SETTLED, PART, family_alpha
+from .verdict import HOLDS, NOT, NOT_SETTLED, PART, Outcome, family_alpha
 
 PILOT_METRICS = ("rmse", "rmse_masked", "rmse_display", "rel_mse", "mae")
 
@@ -209,18 +209,22 @@ def settle_seeds(store: Store, runner: StudyRunner, plan: PlannedStudy) -> Plann
 
 # ---- what `mcrt plan` says -----------------------------------------------------------------
 
-def _outcome_line(outcome_index: int, why: str, grade: str, needed: float, seeds: str,
-                  looks: list[int]) -> str:
-    if grade in (HOLDS, NOT):
-        return f"  [{outcome_index}] {why}: {grade} on {seeds}"
+def _outcome_line(outcome: Outcome, looks: list[int]) -> str:
+    head = f"  [{outcome.index}] {outcome.why or outcome.kind}: {outcome.grade} ({outcome.seeds})"
+    if outcome.grade in (HOLDS, NOT):
+        return head
+    needed = outcome.seeds_needed
     if not math.isfinite(needed):
-        return f"  [{outcome_index}] {why}: {grade} on {seeds}; the seeds it needs cannot be " \
-               f"predicted from these results"
+        return f"{head}; the seeds it needs cannot be predicted from these results"
+    has = max((int(interval["seeds"]) for interval in outcome.intervals), default=0)
+    if needed <= has:
+        # The prediction's normal quantiles are narrower than the t interval at few seeds.
+        return f"{head}; needs more than its {has} seeds, how many these cannot predict"
     look = next((count for count in looks if count >= needed), None)
-    where = (f"the look at {look}" if look is not None
+    where = (f"more than the {looks[0]} listed" if len(looks) == 1 and look is None
+             else f"the look at {look}" if look is not None
              else f"more than the maximum, {looks[-1]}")
-    return (f"  [{outcome_index}] {why}: {grade} on {seeds}; predicted to need {needed:.0f} "
-            f"seeds ({where})")
+    return f"{head}; predicted to need {needed:.0f} seeds ({where})"
 
 
 def plan_lines(store: Store | None, plan: PlannedStudy) -> list[str]:
@@ -244,10 +248,10 @@ def plan_lines(store: Store | None, plan: PlannedStudy) -> list[str]:
                 f"run (the smallest reference, then one seed of each algorithm at the top "
                 f"spp): unknown until then"))
     looks = looks_of(study.raw)
-    if len(looks) < 2:
-        return lines
     state = look_state(store, study.name, study.raw, key)
-    lines += look_lines(state, family_alpha(study.raw))
+    lines += look_lines(state, family_alpha(study.raw)) or [
+        f"Seeds: one look, at the {looks[0]} seeds listed (a range of seeds would add more "
+        f"where an expectation is undecided)"]
     expectations = study.raw.get("expectations") or []
     report = None
     if store is not None and store.study_id(study.name) is not None and \
@@ -257,6 +261,5 @@ def plan_lines(store: Store | None, plan: PlannedStudy) -> list[str]:
         lines += [f"  [{index}] {e.get('why') or e.get('type')}: unknown until the first look"
                   for index, e in enumerate(expectations)]
         return lines
-    lines += [_outcome_line(o.index, o.why or o.kind, o.grade, o.seeds_needed, o.seeds or "—",
-                            looks) for o in report.outcomes]
+    lines += [_outcome_line(outcome, looks) for outcome in report.outcomes]
     return lines
