@@ -95,6 +95,15 @@ def unmarked_pixels(emitter_fraction: np.ndarray) -> np.ndarray:
     return ndimage.maximum_filter(emitter_fraction, size=3, mode="constant") <= 0
 
 
+def noise_corrected_mse(mse: float, noise_variance: float | None) -> float | None:
+    """A measured MSE less the reference's own noise: with the render x and the reference r
+    independent estimates of the image I, E[(x - r)^2] = E[(x - I)^2] + Var r per pixel, so the
+    mean of Var r over the same pixels (MergedReference.noise_variance, or its masked form for
+    a masked MSE) comes off. None when the reference's noise is unknown. May be negative where
+    the render's own error is below the reference's noise: then raise the reference's spp."""
+    return None if noise_variance is None else mse - noise_variance
+
+
 @dataclass(frozen=True)
 class MergedReference:
     image: np.ndarray                       # (height, width, 3), float64

@@ -24,7 +24,7 @@ from .executors import Executor
 from .integrate_study import IntegrationTask, expand_points, run_integration_task
 from .jobs import PlannedJob, expand_jobs, job_identity
 from .paths import ResultsFolder, ResultsUnwritable, publish_bytes
-from .references import ReferencePlan, merge_reference, plan_reference
+from .references import ReferencePlan, merge_reference, noise_corrected_mse, plan_reference
 from .store import Store, runner_token
 from .worker import RenderOutcome, RenderTask, run_render_task
 
@@ -332,8 +332,8 @@ class StudyRunner:
             # The image first, atomically; then the row. A SIGKILL in between costs one rerender.
             publish_bytes(outcome.exr, image_path)
             rmse = (outcome.result.get("metrics") or {}).get("rmse")
-            corrected = None if rmse is None or reference_noise is None else (
-                rmse * rmse - reference_noise)
+            corrected = None if rmse is None else noise_corrected_mse(rmse * rmse,
+                                                                       reference_noise)
             self.store.record_success(job_id, outcome.result, outcome.wall_s, str(image_path),
                                       file_checksum(image_path), corrected)
 
