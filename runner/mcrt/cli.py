@@ -1,5 +1,5 @@
-"""The `mcrt` command: plan, run, report, plot, write-up, studies, query (each --help ends with
-an example; docs/config.md and docs/schema.md have more)."""
+"""The `mcrt` command: plan, run, report, plot, write-up, studies, query, bench (each --help
+ends with an example; docs/config.md and docs/schema.md have more)."""
 
 import argparse
 import csv
@@ -12,6 +12,7 @@ from pathlib import Path
 from typing import TYPE_CHECKING, NoReturn
 
 from . import __version__
+from .bench.command import add_bench_command
 from .canonical import canonical_json, renderer_canonicalizer
 from .config import ConfigError, IntegrationStudy, expectation_errors, load_study
 from .executors import DEFAULT_WORKER_WAIT_S
@@ -425,6 +426,7 @@ def _parser() -> argparse.ArgumentParser:
     query.add_argument("--max-rows", type=int, default=QUERY_MAX_ROWS,
                        help="rows shown at most (default %(default)d)")
     query.set_defaults(handler=command_query)
+    add_bench_command(commands)
     return parser
 
 
