@@ -16,36 +16,42 @@ Prints markdown tables to stdout, headed by the machine, the date, the versions 
    within 0.5 % where the renders resolve that, else the script ends with exit 1 (after printing
    everything). --scalar adds Mitsuba's scalar_rgb to these tables.
 2. **Error per second** on each scene of --error-scenes (the Cornell box) at 64 and 256 spp, at
-   2 and 1 threads: each renderer's images against one converged reference per scene rendered by
-   mcrt-render (independent sampler, so its per-pixel variance AOV is unbiased and is subtracted
-   from every MSE). mcrt uses every sampler of --mcrt-samplers, Mitsuba every sampler of
-   --mitsuba-samplers, all printed, Mitsuba's best by each metric the yardstick (orthogonal
-   rounds spp up to the square of a prime: its row says so, and its time and error are of what
-   it took). MSE over all pixels and channels, and over the pixels the emitter mask leaves
-   (docs/job.md: a pixel is marked when the reference's `emitter_fraction` of it or of a
-   neighbour is above 0), averaged over --seeds seeds rendered at the first of
-   --error-threads; efficiency = 1 / (MSE × s), s the median render time as in 1. At each
-   further thread count the same renderers are timed again (--timing-repeats renders each,
-   alternating, after a warm-up) and the MSE is the first count's: an image does not depend on
-   the thread count (mcrt-render's is bit-identical), its time does. Beside each efficiency
-   over Mitsuba's best stands its range over the renders paired in turn (the k-th render of
-   each, made side by side), the spread that the machine's drifting speed gives one ratio.
+   2 and 1 threads: each renderer's images against one converged reference per scene, measured
+   by the runner's model, not here: `mcrt bench reference` renders the reference as a study's
+   is (--reference-chunks independent chunks merged, their spread its own noise) and `mcrt bench
+   errors` gives each image's MSE over all pixels and channels and over the pixels the emitter
+   mask leaves (mcrt-render compare; docs/job.md: a pixel is marked when the reference's
+   `emitter_fraction` of it or of a neighbour is above 0), both less the reference's noise.
+   mcrt uses every sampler of --mcrt-samplers, Mitsuba every sampler of --mitsuba-samplers, all
+   printed, Mitsuba's best by each metric the yardstick (orthogonal rounds spp up to the square
+   of a prime: its row says so, and its time and error are of what it took). MSEs are averaged
+   over --seeds seeds rendered at the first of --error-threads; efficiency = 1 / (MSE × s), s
+   the median render time as in 1. At each further thread count the same renderers are timed
+   again (--timing-repeats renders each, alternating, after a warm-up) and the MSE is the first
+   count's: an image does not depend on the thread count (mcrt-render's is bit-identical), its
+   time does. Beside each efficiency over Mitsuba's best stands its range over the renders
+   paired in turn (the k-th render of each, made side by side), the spread that the machine's
+   drifting speed gives one ratio.
+
+Each part appends a record (machine, ISA, versions, command, date, the numbers) to --records,
+results/bench/records.jsonl; `.venv/bin/mcrt bench tables` then rewrites docs/performance.md's
+tables from them (docs/performance.md, "How to reproduce").
 
 Mitsuba is a benchmark-only dependency, not in the project's venv. Install it into a venv of its
 own (Python 3.11), build mcrt-render as shipped (Release, profile-guided), and run from the
 repository root:
 
     python3 -m venv /tmp/mitsuba-venv && /tmp/mitsuba-venv/bin/pip install mitsuba numpy
-    bash scripts/build.sh
+    bash scripts/setup.sh      # the project's venv (.venv/bin/mcrt) and the profile-guided build
     /tmp/mitsuba-venv/bin/python scripts/bench_mitsuba.py            # ~30 min on 2 idle cores
     /tmp/mitsuba-venv/bin/python scripts/bench_mitsuba.py --quick    # a minute: checks the script
 
-Each scene's reference is cached in --reference-dir (rendered there when missing; a sidecar
-.job.json says how, and a cached file rendered differently is rendered again). The llvm variant
-JIT-compiles through the system's libLLVM, found at run time. Dr.Jit 1.5 emits `llvm.minimum`,
-which the x86 backend of LLVM 14 and 15 (Debian 12's default) cannot select ("LLVM ERROR: Cannot
-select ... fminimum"); the script probes for that in a subprocess and stops with a message. Point
-Dr.Jit at LLVM 19 without installing anything system-wide:
+Each scene's reference is cached in --reference-dir under its identity (the runner's: the job's
+converged-image keys, the recipe and the renderer's version), rendered there when missing. The
+llvm variant JIT-compiles through the system's libLLVM, found at run time. Dr.Jit 1.5 emits
+`llvm.minimum`, which the x86 backend of LLVM 14 and 15 (Debian 12's default) cannot select
+("LLVM ERROR: Cannot select ... fminimum"); the script probes for that in a subprocess and stops
+with a message. Point Dr.Jit at LLVM 19 without installing anything system-wide:
 
     apt-get download libllvm19 && dpkg -x libllvm19_*.deb /tmp/llvm19
     export DRJIT_LIBLLVM_PATH=/tmp/llvm19/usr/lib/x86_64-linux-gnu/libLLVM.so.19.1
@@ -53,6 +59,7 @@ Dr.Jit at LLVM 19 without installing anything system-wide:
 
 import argparse
 import os
+import statistics
 import sys
 from pathlib import Path
 
@@ -139,12 +146,25 @@ def parse_args():
     parser.add_argument("--mitsuba-samplers", nargs="+", default=MITSUBA_SAMPLERS)
     parser.add_argument("--reference-spp", type=int, default=4096)
     parser.add_argument(
+        "--reference-chunks",
+        type=int,
+        default=16,
+        help="independent renders the reference is merged from; their spread is its noise",
+    )
+    parser.add_argument(
+        "--mcrt-runner",
+        type=Path,
+        default=Path(".venv/bin/mcrt"),
+        help="the project's `mcrt`, whose `mcrt bench reference` and `mcrt bench errors` make "
+        "the reference and measure every error (the runner's model; this venv lacks it)",
+    )
+    runs.add_records_argument(parser)
+    parser.add_argument(
         "--reference-dir",
         type=Path,
         default=Path("build/bench_mitsuba"),
-        help="where the converged references are, SCENE-RESpx-SPPspp.exr: one is used if it "
-        "exists (and, when it has a .job.json beside it, was rendered as this run's would be), "
-        "else rendered there",
+        help="where the converged references are, SCENE-IDENTITY.exr with a .json beside it: "
+        "one of the same identity (job, recipe, renderer version) is used, else rendered there",
     )
     parser.add_argument("--only", choices=["speed", "error"], help="run only one of the two parts")
     parser.add_argument(
@@ -157,6 +177,7 @@ def parse_args():
     if args.quick:
         args.resolution, args.spp, args.repeats, args.error_spp = 64, 8, 2, [4, 16]
         args.seeds, args.reference_spp, args.timing_repeats = 2, 256, 1
+        args.reference_chunks, args.records = 4, None
     return args
 
 
@@ -201,7 +222,7 @@ def mcrt_renderer(args, scene_path, sampler, label="mcrt-render"):
 # ---------------------------------------------------------------- 1. paths per second
 def speed_part(args, variants):
     """Paths/s rows and the mean check's rows for every scene; returns whether the check passed."""
-    speed_rows, mean_rows, agreed = [], [], True
+    speed_rows, mean_rows, agreed, record_rows = [], [], True, []
     for scene_index, scene_path in enumerate(args.scenes):
         primitives, camera = read_scene(scene_path)
         renderers = [mcrt_renderer(args, scene_path, {"type": "independent"})]
@@ -233,6 +254,7 @@ def speed_part(args, variants):
             for label, results in samples.items():
                 means[label] += [float(image.mean()) for _, image in results]
             speed_rows += runs.speed_rows(scene_path.name, threads, rates, renderers[0][0])
+            record_rows += speed_record_rows(scene_path, threads, rates, renderers[0][0])
         rows, ok = runs.mean_check(
             scene_path.name, means, renderers[0][0], MEAN_TOLERANCE_SE, MEAN_TOLERANCE_REL
         )
@@ -255,7 +277,23 @@ def speed_part(args, variants):
         ["scene", "renderer", "mean pixel", "± s.e.", "against mcrt", "standard errors", "check"],
         mean_rows,
     )
+    settings = {"resolution": args.resolution, "spp": args.spp, "max_depth": 5, "nee": True,
+                "mis": True, "roulette": "off", "sampler": "independent",
+                "repeats": args.repeats, "means_agree": agreed}
+    runs.append_record(args, "paths_per_second", record_rows, settings)
     return agreed
+
+
+def speed_record_rows(scene_path, threads, rates, base):
+    """The record's rows (records.KINDS["paths_per_second"]): mcrt over Mitsuba llvm."""
+    medians = {label: statistics.median(values) for label, values in rates.items()}
+    return [
+        {"scene": scene_path.stem, "threads": threads, "renderer": label,
+         "ratio": round(medians[base] / medians[label], 4),
+         "mcrt_paths_per_s": medians[base], "mcrt_range": [min(rates[base]), max(rates[base])],
+         "other_paths_per_s": medians[label], "other_range": [min(values), max(values)]}
+        for label, values in rates.items() if label != base and label.endswith("llvm_ad_rgb")
+    ]
 
 
 # ---------------------------------------------------------------- 2. error per second
@@ -267,18 +305,18 @@ def error_part(args, variant):
 def error_tables(args, variant, scene_path):
     """The error-per-second table of one scene at each of --error-threads, and its noise table."""
     reference = runs.reference_image(args, scene_path)
-    mask = runs.emitter_mask(reference["emitter_fraction"])
     first_threads, *other_threads = args.error_threads
     print(
         f"\n### Error per second ({scene_path.name}, {args.resolution}², MSE averaged over "
         f"{args.seeds} seeds rendered at {first_threads} threads, seconds = median render time; "
-        f"reference: mcrt-render {reference['spp']} spp independent, its variance subtracted; "
-        f"masked: the {int((~mask).sum())} of {mask.size} pixels the emitter mask leaves)"
+        f"reference: mcrt-render {reference['spp']} spp in {args.reference_chunks} chunks, its "
+        "noise from their spread subtracted (`mcrt bench errors`); masked: the pixels the "
+        "emitter mask of docs/job.md leaves)"
     )
     primitives, camera = read_scene(scene_path)
     mi.set_variant(variant)
     rows = {threads: [] for threads in args.error_threads}
-    noise_rows = []
+    noise_rows, record_rows = [], []
     for spp in args.error_spp:
         renderers = [
             mcrt_renderer(args, scene_path, {"type": sampler}, f"mcrt-render {sampler}")
@@ -302,11 +340,12 @@ def error_tables(args, variant, scene_path):
         ]
         samples = runs.alternate(renderers, spp, first_threads, args.seeds)
         errors = {
-            name: runs.errors(samples[label], reference, mask)
+            name: runs.errors(args, samples[label], reference)
             for name, (label, _) in zip(shown, renderers, strict=True)
         }
         rows[first_threads] += runs.error_rows(spp, errors)
-        noise_rows.append(runs.reference_noise_row(spp, reference, mask, errors))
+        record_rows += runs.error_record_rows(scene_path, spp, first_threads, errors)
+        noise_rows.append(runs.reference_noise_row(spp, reference, errors))
         for threads in other_threads:
             timings = runs.alternate(renderers, spp, threads, args.timing_repeats)
             retimed = {
@@ -314,6 +353,7 @@ def error_tables(args, variant, scene_path):
                 for name, (label, _) in zip(shown, renderers, strict=True)
             }
             rows[threads] += runs.error_rows(spp, retimed)
+            record_rows += runs.error_record_rows(scene_path, spp, threads, retimed)
     for threads, thread_rows in rows.items():
         retimed_note = (
             ""
@@ -323,13 +363,19 @@ def error_tables(args, variant, scene_path):
         print(f"\n{threads} thread(s){retimed_note}:\n")
         runs.print_table(ERROR_HEADERS, thread_rows)
     print(
-        "\nThe reference's own noise (its variance AOV, mean over pixels), subtracted above; "
-        "shown against the smallest MSE at each spp:\n"
+        "\nThe reference's own noise (the variance of its merged chunks, mean over pixels), "
+        "subtracted above; shown against the smallest MSE at each spp:\n"
     )
     runs.print_table(
         ["spp", "reference variance", "of smallest MSE", "masked", "of smallest masked MSE"],
         noise_rows,
     )
+    settings = {"resolution": args.resolution, "seeds": args.seeds,
+                "timing_repeats": args.timing_repeats, "mcrt_samplers": args.mcrt_samplers,
+                "mitsuba_samplers": args.mitsuba_samplers,
+                "reference": {"spp": reference["spp"], "chunks": args.reference_chunks,
+                              "identity": reference["identity"]}}
+    runs.append_record(args, "error_per_second", record_rows, settings)
 
 
 def main():
@@ -338,6 +384,11 @@ def main():
         raise SystemExit(
             f"bench_mitsuba: --mcrt {args.mcrt} is not an executable mcrt-render; build it "
             "(see this script's docstring) or point --mcrt at one"
+        )
+    if args.only != "speed" and not os.access(args.mcrt_runner, os.X_OK):
+        raise SystemExit(
+            f"bench_mitsuba: --mcrt-runner {args.mcrt_runner} is not the project's mcrt; "
+            "run `bash scripts/setup.sh` or point --mcrt-runner at one"
         )
     variant = check_llvm_variant()
     mi.set_log_level(

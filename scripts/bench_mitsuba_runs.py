@@ -18,6 +18,9 @@ import drjit as dr
 import mitsuba as mi
 import numpy as np
 
+sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "runner"))
+from mcrt.bench import records  # noqa: E402  (standard library only: this venv has it)
+
 # Our max_depth 5 counts bounces after the camera ray; Mitsuba's max_depth counts the camera
 # segment too (1 = emitters seen directly), so 6 is the same path length.
 MCRT_INTEGRATOR = {"max_depth": 5, "nee": True, "mis": True, "roulette": {"mode": "off"}}
@@ -134,81 +137,55 @@ def pinned_if_single(threads):
 
 
 # ---------------------------------------------------------------- the reference and the errors
+def write_exr(path, image):
+    """An RGB image as a float32 EXR (R, G, B), for `mcrt bench errors`."""
+    threads = dr.thread_count()  # Mitsuba 3.9.1's EXR code hangs with a 1-thread pool (read_exr)
+    dr.set_thread_count(max(threads, 2))
+    bitmap = mi.Bitmap(np.ascontiguousarray(image, dtype=np.float32), mi.Bitmap.PixelFormat.RGB)
+    bitmap.write(str(path))
+    dr.set_thread_count(threads)
+
+
+def run_bench(args, *arguments, stdin=None):
+    """`mcrt bench ARGUMENTS` of the project's venv (the runner's measurement model, which this
+    venv does not have): its standard output's JSON lines."""
+    result = run_quietly([str(args.mcrt_runner), "bench", *arguments, "--renderer",
+                          str(args.mcrt)], stdin)
+    if result.returncode != 0:
+        raise SystemExit(f"bench_mitsuba: mcrt bench {arguments[0]} failed "
+                         f"(exit {result.returncode}): {result.stderr.strip()}")
+    return [json.loads(line) for line in result.stdout.splitlines() if line.strip()]
+
+
 def reference_image(args, scene_path):
-    """The scene's reference channels, rendered by mcrt-render into args.reference_dir unless a
-    matching one is there; 'spp' is the sample count as a label."""
-    path = args.reference_dir / f"{scene_path.stem}-{args.resolution}px-{args.reference_spp}spp.exr"
-    job = {
-        "scene": str(scene_path),
-        "resolution": [args.resolution] * 2,
-        "spp": args.reference_spp,
-        "seed": REFERENCE_SEED,
-        "sampler": {"type": "independent"},
-        "integrator": MCRT_INTEGRATOR,
-    }
-    sidecar = Path(f"{path}.job.json")
-    if path.exists() and (not sidecar.exists() or json.loads(sidecar.read_text()) == job):
-        print(
-            f"reference: {path} (cached"
-            f"{'' if sidecar.exists() else ', how it was rendered unknown'})",
-            file=sys.stderr,
-        )
-        spp = job["spp"] if sidecar.exists() else "?"
-    else:
-        path.parent.mkdir(parents=True, exist_ok=True)
-        print(f"reference: rendering {path} ({args.reference_spp} spp)", file=sys.stderr)
-        line = mcrt_run(
-            args.mcrt,
-            {
-                **job,
-                "threads": max(args.error_threads),
-                "output": {"exr": str(path), "aovs": True},
-            },
-        )
-        print(f"reference: {line['timings']['total_s']:.1f} s", file=sys.stderr)
-        sidecar.write_text(json.dumps(job, indent=1) + "\n")
-        spp = job["spp"]
-    channels = read_exr(path)
-    if "emitter_fraction" not in channels or channels["R"].shape != (args.resolution,) * 2:
-        raise SystemExit(
-            f"bench_mitsuba: the reference {path} is not a {args.resolution}² EXR of "
-            "mcrt-render >= 0.3.0 (it needs the emitter_fraction channel)"
-        )
-    variance = (
-        rgb({c: channels[f"variance.{c}"] for c in "RGB"}) if "variance.R" in channels else None
-    )
-    return {
-        "rgb": rgb(channels),
-        "emitter_fraction": channels["emitter_fraction"],
-        "variance": variance,
-        "spp": spp,
-    }
+    """The scene's converged reference as a study's is made (`mcrt bench reference`: chunks of
+    Owen-scrambled Sobol merged, their spread its own noise, cached in args.reference_dir under
+    its identity); its JSON (path, spp, noise_variance, noise_variance_masked) and the path of
+    that JSON for `mcrt bench errors`."""
+    job = {"scene": str(scene_path), "resolution": [args.resolution] * 2,
+           "integrator": MCRT_INTEGRATOR}
+    print(f"reference: {args.reference_spp} spp, cached in {args.reference_dir}", file=sys.stderr)
+    (reference,) = run_bench(args, "reference", "-", "--spp", str(args.reference_spp),
+                             "--chunks", str(args.reference_chunks), "--seed-base",
+                             str(REFERENCE_SEED), "--threads", str(max(args.error_threads)),
+                             "--folder", str(args.reference_dir), stdin=json.dumps(job))
+    return reference
 
 
-def emitter_mask(fraction):
-    """docs/job.md's rule: a pixel is marked when its reference emitter_fraction or that of one of
-    its 8 neighbours is above 0."""
-    seen = np.pad(fraction > 0, 1)
-    height, width = fraction.shape
-    return np.any(
-        [seen[dy : dy + height, dx : dx + width] for dy in range(3) for dx in range(3)], axis=0
-    )
-
-
-def errors(results, reference, mask):
-    """MSE (whole image and unmasked pixels) of each render against the reference, less the
-    reference's own variance where known; seed means, their standard errors, the seconds of
-    each render in render order."""
-    variance = (
-        reference["variance"]
-        if reference["variance"] is not None
-        else np.zeros_like(reference["rgb"])
-    )
-    whole, masked = [], []
-    for _, image in results:
-        squared = (image - reference["rgb"]) ** 2 - variance
-        whole.append(squared.mean())
-        masked.append(squared[~mask].mean())
+def errors(args, results, reference):
+    """Each render's MSE over all pixels and over those the emitter mask leaves, both less the
+    reference's own noise, from `mcrt bench errors` (mcrt-render compare's mask, the runner's
+    noise correction); their seed means and standard errors, and the seconds of each render in
+    render order."""
+    with tempfile.TemporaryDirectory() as directory:
+        paths = []
+        for index, (_, image) in enumerate(results):
+            paths.append(Path(directory) / f"render{index}.exr")
+            write_exr(paths[-1], image)
+        sidecar = Path(reference["path"]).with_suffix(".json")
+        measured = run_bench(args, "errors", str(sidecar), *map(str, paths))
+    whole = [line["corrected_mse"] for line in measured]
+    masked = [line["corrected_mse_masked"] for line in measured]
     count = len(results)
     return {
         "mse": np.mean(whole),
@@ -291,23 +268,37 @@ def mean_check(scene, means, base, tolerance_se, tolerance_rel):
     return rows, agreed
 
 
+def efficiency(error, key, seconds):
+    return 1.0 / (error[key] * seconds) if error[key] > 0 else math.inf
+
+
+def median_efficiency(error, key):
+    return efficiency(error, key, statistics.median(error["seconds"]))
+
+
+def over_best(error, best, key):
+    """Efficiency over `best`'s: the ratio of the medians, and its range over the renders paired
+    in turn (the k-th of each; alternate() made them side by side), so that a ratio shows how
+    far the machine's drift moves it."""
+    paired = [
+        efficiency(error, key, mine) / efficiency(best, key, theirs)
+        for mine, theirs in zip(error["seconds"], best["seconds"], strict=True)
+    ]
+    return median_efficiency(error, key) / median_efficiency(best, key), min(paired), max(paired)
+
+
+def best_of(errors_by_label, key, prefix):
+    """The label and errors of the most efficient renderer whose label starts with `prefix`."""
+    return max(
+        ((label, error) for label, error in errors_by_label.items() if label.startswith(prefix)),
+        key=lambda item: median_efficiency(item[1], key),
+    )
+
+
 def error_rows(spp, errors_by_label):
     """Rows of MSE, seconds and efficiency 1/(MSE·s), s the median render time; each efficiency
-    also over Mitsuba's best at this spp: the ratio of the medians, then its range over the
-    renders paired in turn (the k-th of each; alternate() made them side by side), so that a
-    ratio shows how far the machine's drift moves it."""
-
-    def efficiency(error, key, seconds):
-        return 1.0 / (error[key] * seconds) if error[key] > 0 else math.inf
-
-    def median_efficiency(error, key):
-        return efficiency(error, key, statistics.median(error["seconds"]))
-
-    mitsuba = [error for label, error in errors_by_label.items() if label.startswith("Mitsuba")]
-    best = {
-        key: max(mitsuba, key=lambda error: median_efficiency(error, key))
-        for key in ("mse", "masked")
-    }
+    also over Mitsuba's best at this spp (over_best)."""
+    best = {key: best_of(errors_by_label, key, "Mitsuba")[1] for key in ("mse", "masked")}
     rows = []
     for label, error in errors_by_label.items():
         cells = [label, spp]
@@ -316,48 +307,53 @@ def error_rows(spp, errors_by_label):
         seconds = error["seconds"]
         cells.append(f"{statistics.median(seconds):.3f} ({min(seconds):.3f}–{max(seconds):.3f})")
         for key in ("mse", "masked"):
-            paired = [
-                efficiency(error, key, mine) / efficiency(best[key], key, theirs)
-                for mine, theirs in zip(seconds, best[key]["seconds"], strict=True)
-            ]
-            ratio = median_efficiency(error, key) / median_efficiency(best[key], key)
-            cells += [
-                f"{median_efficiency(error, key):.4g}",
-                f"{ratio:.2f}× ({min(paired):.2f}–{max(paired):.2f})",
-            ]
+            ratio, low, high = over_best(error, best[key], key)
+            efficiency_cell = f"{median_efficiency(error, key):.4g}"
+            cells += [efficiency_cell, f"{ratio:.2f}× ({low:.2f}–{high:.2f})"]
         rows.append(cells)
     return rows
 
 
-def reference_noise_row(spp, reference, mask, errors_by_label):
-    if reference["variance"] is None:
-        return [spp, "unknown (no variance AOV)", "—", "—", "—"]
-    whole, masked = reference["variance"].mean(), reference["variance"][~mask].mean()
+def error_record_rows(scene, spp, threads, errors_by_label):
+    """The record's rows (records.KINDS["error_per_second"]): mcrt's best sampler over
+    Mitsuba's best, by whole-image and by masked MSE."""
+    rows = []
+    for key, metric in (("mse", "mse"), ("masked", "mse_masked")):
+        mcrt_label, mcrt = best_of(errors_by_label, key, "mcrt")
+        mitsuba_label, mitsuba = best_of(errors_by_label, key, "Mitsuba")
+        ratio, low, high = over_best(mcrt, mitsuba, key)
+        rows.append({
+            "scene": Path(scene).stem, "spp": spp, "threads": threads, "metric": metric,
+            "ratio": round(ratio, 4), "paired_range": [round(low, 4), round(high, 4)],
+            "mcrt": mcrt_label, "mitsuba": mitsuba_label,
+            "mcrt_noise_corrected_mse": mcrt[key], "mitsuba_noise_corrected_mse": mitsuba[key],
+            "mcrt_seconds": statistics.median(mcrt["seconds"]),
+            "mitsuba_seconds": statistics.median(mitsuba["seconds"]),
+        })
+    return rows
+
+
+def reference_noise_row(spp, reference, errors_by_label):
+    whole, masked = reference["noise_variance"], reference["noise_variance_masked"]
     smallest = min(error["mse"] for error in errors_by_label.values())
     smallest_masked = min(error["masked"] for error in errors_by_label.values())
     return [
         spp,
         f"{whole:.2e}",
         f"{100 * whole / smallest:.1f} %",
-        f"{masked:.2e}",
-        f"{100 * masked / smallest_masked:.1f} %",
+        "—" if masked is None else f"{masked:.2e}",
+        "—" if masked is None else f"{100 * masked / smallest_masked:.1f} %",
     ]
 
 
-def cpu_model():
-    for line in Path("/proc/cpuinfo").read_text().splitlines():
-        if line.startswith("model name"):
-            return line.split(":", 1)[1].strip()
-    return platform.processor() or "unknown CPU"
-
-
 def print_header(mcrt):
+    machine = records.machine()
     version = run_quietly([str(mcrt), "--version"]).stdout.strip()
     load = ", ".join(f"{x:.2f}" for x in os.getloadavg())
     print("## mcrt-render against Mitsuba 3\n")
     print(f"- date: {datetime.datetime.now(datetime.UTC):%Y-%m-%d %H:%M UTC}")
     print(
-        f"- machine: {cpu_model()}, {os.cpu_count()} logical CPUs "
+        f"- machine: {machine['cpu']}, {machine['isa']}, {os.cpu_count()} logical CPUs "
         f"({len(os.sched_getaffinity(0))} usable), "
         f"{platform.system()} {platform.release()}; load average at start {load}"
     )
@@ -367,3 +363,31 @@ def print_header(mcrt):
         f"libLLVM {os.environ.get('DRJIT_LIBLLVM_PATH', '(system default)')}"
     )
     print(f"- command: `{shlex.join([sys.executable, *sys.argv])}`")
+
+
+def versions(mcrt):
+    """The versions a record of this bench names."""
+    return records.versions(
+        mcrt,
+        mitsuba=f"{mi.__version__} llvm_ad_rgb",
+        drjit=dr.__version__,
+        libllvm=os.environ.get("DRJIT_LIBLLVM_PATH", "(system default)"),
+    )
+
+
+def add_records_argument(parser):
+    parser.add_argument(
+        "--records",
+        type=Path,
+        default=records.DEFAULT_PATH,
+        help=f"the JSON-lines file its records are appended to (default {records.DEFAULT_PATH})",
+    )
+
+
+def append_record(args, kind, rows, settings):
+    """Appends this run's record of `kind` to args.records (none with --quick: its numbers
+    mean nothing) and says where."""
+    if args.records is None:
+        return
+    record = records.make_record(kind, rows, versions=versions(args.mcrt), settings=settings)
+    print(f"record: {kind} appended to {records.append(record, args.records)}", file=sys.stderr)

@@ -10,6 +10,8 @@ process per thread count (bench_time_split.py's child). mcrt-render's CPU second
 its process's user and system time less scene load and BVH build, also give its CPU time per
 path at 1 and 2 threads: the same if its two threads slow each other down in no way.
 
+Each run appends a record to --records (results/bench/records.jsonl; docs/performance.md).
+
 Run from the repository root with Mitsuba's venv (bench_mitsuba.py's docstring installs it):
 
     /tmp/mitsuba-venv/bin/python scripts/bench_scaling.py                 # 7 rounds, 4 min
@@ -63,6 +65,7 @@ def main():
     parser.add_argument(
         "--renders", type=int, default=2, help="Mitsuba's timed renders per process"
     )
+    runs.add_records_argument(parser)
     args = parser.parse_args()
     scene = args.scene.resolve()
     rounds = []
@@ -81,6 +84,17 @@ def main():
         f"gain from 1 to 2 threads: Mitsuba llvm {spread([r[0] for r in rounds])}, "
         f"mcrt-render {spread([r[1] for r in rounds])}"
     )
+    rows = [
+        {"scene": args.scene.stem, "renderer": renderer, "gain": statistics.median(gains),
+         "range": [min(gains), max(gains)]}
+        for renderer, gains in (
+            ("mcrt-render", [r[1] for r in rounds]),
+            ("Mitsuba llvm_ad_rgb", [r[0] for r in rounds]),
+        )
+    ]
+    settings = {"resolution": RESOLUTION, "spp": SPP, "sampler": "independent",
+                "rounds": args.rounds, "renders": args.renders}
+    runs.append_record(args, "scaling", rows, settings)
     per_path = [[r[i] / PATHS * 1e6 for r in rounds] for i in (2, 3)]
     print(
         f"mcrt-render CPU µs per path: 1 thread {spread(per_path[0])}, 2 threads "

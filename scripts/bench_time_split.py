@@ -17,6 +17,8 @@ speed: the ranges of the render times say whether it did. The ratio of own code 
 within one process does not depend on that; the last line says what it gives where both
 renderers spend the same Embree time per path.
 
+Each run appends a record to --records (results/bench/records.jsonl; docs/performance.md).
+
 Run from the repository root with Mitsuba's venv (bench_mitsuba.py's docstring installs it);
 needs `perf` on PATH:
 
@@ -165,6 +167,7 @@ def main():
         "--renders", type=int, default=3, help="timed renders per renderer and round"
     )
     parser.add_argument("--threads", type=int, default=1, choices=[1, 2])
+    runs.add_records_argument(parser)
     parser.add_argument("--mitsuba-child", action="store_true", help=argparse.SUPPRESS)
     args = parser.parse_args()
     if args.mitsuba_child:
@@ -203,6 +206,17 @@ def main():
         f"{mitsuba_ratio / mcrt_ratio:.2f}x ours, and the two parts together make mcrt-render "
         f"{(1 + mitsuba_ratio) / (1 + mcrt_ratio):.2f}x as fast."
     )
+    rows = [
+        {"scene": args.scene.stem, "threads": args.threads, "renderer": renderer,
+         "embree_us_per_path": embree, "own_us_per_path": own}
+        for renderer, embree, own in (
+            ("mcrt-render", mcrt_embree, mcrt_own),
+            ("Mitsuba llvm_ad_rgb", mitsuba_embree, mitsuba_own),
+        )
+    ]
+    settings = {"resolution": RESOLUTION, "spp": SPP, "sampler": "independent",
+                "counter": "perf cpu-clock", "rounds": args.rounds, "renders": args.renders}
+    runs.append_record(args, "time_split", rows, settings)
 
 
 if __name__ == "__main__":
