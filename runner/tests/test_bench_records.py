@@ -71,3 +71,18 @@ def test_the_committed_records_are_valid():
     assert {record["machine"]["isa"] for record in found} >= {"AVX2", "AVX-512"}
     for record in found:
         assert record["source"] != "measured" or record["command"]
+
+
+@pytest.mark.parametrize("cache, kind", [
+    ("CMAKE_BUILD_TYPE:STRING=Release\nMCRT_PROFILE_USE:PATH=/x/build-pgo/profile-1\n",
+     "profile-guided"),
+    ("CMAKE_BUILD_TYPE:STRING=Release\nMCRT_PROFILE_USE:PATH=\n", "Release"),
+    (None, None),
+])
+def test_the_build_is_read_from_the_renderers_cmake_cache(tmp_path, cache, kind):
+    renderer = tmp_path / "build" / "bin" / "mcrt-render"
+    renderer.parent.mkdir(parents=True)
+    renderer.write_text("")
+    if cache is not None:
+        (tmp_path / "build" / "CMakeCache.txt").write_text(cache)
+    assert records.build_kind(renderer) == kind

@@ -84,14 +84,29 @@ def embree_version() -> str | None:
     return completed.stdout.strip() or None
 
 
+def build_kind(renderer: str | os.PathLike[str]) -> str | None:
+    """How the renderer was built, from the CMakeCache.txt of its build folder (BUILD/bin/
+    mcrt-render): "profile-guided" when scripts/build.sh gave it a profile, else the CMake build
+    type; None when there is no cache."""
+    try:
+        cache = (Path(renderer).resolve().parents[1] / "CMakeCache.txt").read_text()
+    except (OSError, IndexError):
+        return None
+    values = dict(re.findall(r"^(\w+):\w+=(.*)$", cache, flags=re.M))
+    if values.get("MCRT_PROFILE_USE"):
+        return "profile-guided"
+    return values.get("CMAKE_BUILD_TYPE") or None
+
+
 def versions(renderer: str | os.PathLike[str], **others: Any) -> dict[str, Any]:
-    """The versions a record names: mcrt-render's (`--version`), the system's Embree, and the
-    caller's others (Mitsuba, Dr.Jit, the build: "profile-guided")."""
+    """The versions a record names: mcrt-render's (`--version`) and its build, the system's
+    Embree, and the caller's others (Mitsuba, Dr.Jit)."""
     try:
         mcrt_render = renderer_version(Path(renderer))
     except (OSError, RuntimeError):
         mcrt_render = "unknown"
-    return {"mcrt-render": mcrt_render, "embree": embree_version(), **others}
+    return {"mcrt-render": mcrt_render, "build": build_kind(renderer),
+            "embree": embree_version(), **others}
 
 
 def utc_now() -> str:
