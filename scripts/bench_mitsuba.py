@@ -35,7 +35,7 @@ Prints markdown tables to stdout, headed by the machine, the date, the versions 
 
 Each part appends a record (machine, ISA, versions, command, date, the numbers) to --records,
 results/bench/records.jsonl; `.venv/bin/mcrt bench tables` then rewrites docs/performance.md's
-tables from them (docs/performance.md, "How to reproduce").
+tables and README.md's speed lines from them (docs/performance.md, "How to reproduce").
 
 Mitsuba is a benchmark-only dependency, not in the project's venv. Install it into a venv of its
 own (Python 3.11), build mcrt-render as shipped (Release, profile-guided), and run from the

@@ -23,9 +23,11 @@ def test_the_docs_tables_and_readme_speed_lines_are_the_generators():
     assert tables.with_tables(document, found) == document, (
         "docs/performance.md's tables differ from results/bench/records.jsonl: run "
         "`mcrt bench tables`")
-    readme = (REPO_ROOT / "README.md").read_text().splitlines()
-    for line in tables.readme_speed_lines(found):
-        assert line in readme, f"README.md lacks the speed line {line!r} (`mcrt bench tables`)"
+    readme = (REPO_ROOT / "README.md").read_text()
+    assert tables.with_readme_speed_lines(readme, found) == readme, (
+        "README.md's speed lines differ from results/bench/records.jsonl: run "
+        "`mcrt bench tables`")
+    assert len(readme.encode()) <= 6 * 1024, "the README is a front page"
 
 
 def test_current_is_the_latest_unloaded_record_per_machine_and_scene():
@@ -59,21 +61,24 @@ def test_readme_has_one_speed_line_per_isa_from_its_newest_machine():
                                              "- **AVX-512**: not measured yet."]
 
 
-def test_mcrt_bench_tables_rewrites_only_the_generated_part(tmp_path, capsys):
+def test_mcrt_bench_tables_rewrites_only_the_generated_parts(tmp_path, capsys):
     path = tmp_path / "records.jsonl"
     records.append(speed_record("2026-12-22T10:00Z", 1.2), path)
     doc, readme = tmp_path / "performance.md", tmp_path / "README.md"
     doc.write_text(f"# Performance\n\nbefore\n\n{tables.BEGIN}\nstale\n{tables.END}\n\nafter\n")
-    readme.write_text("# mcrt\n")
+    readme.write_text(f"# mcrt\n\n{tables.README_BEGIN}\n- old\n{tables.README_END}\n\nmore\n")
     arguments = ["bench", "tables", "--records", str(path), "--doc", str(doc), "--readme",
                  str(readme)]
     assert main([*arguments, "--check"]) == 1
-    assert doc.read_text().count("stale") == 1, "--check writes nothing"
-    assert main(arguments) == 1, "the README's speed lines are not current yet"
+    assert "stale" in doc.read_text() and "- old" in readme.read_text(), "--check writes nothing"
+    assert main(arguments) == 0
     text = doc.read_text()
     assert text.startswith("# Performance\n\nbefore\n\n") and text.endswith("\n\nafter\n")
     assert "stale" not in text and "| 1.25× | 1.20× |" in text
-    readme.write_text("# mcrt\n\n" + "\n".join(tables.readme_speed_lines(records.read(path)))
-                      + "\n")
+    assert readme.read_text() == (
+        f"# mcrt\n\n{tables.README_BEGIN}\n- **AVX2** (2-vCPU AMD EPYC, 2026-12-22): Cornell box "
+        f"1.20×.\n- **AVX-512**: not measured yet.\n{tables.README_END}\n\nmore\n")
     assert main([*arguments, "--check"]) == 0
-    capsys.readouterr()
+    readme.write_text("# mcrt without marks\n")
+    assert main(arguments) == 2
+    assert "no single generated part" in capsys.readouterr().err

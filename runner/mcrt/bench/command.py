@@ -1,7 +1,7 @@
 """`mcrt bench`: the benchmarks' measurement model and records as commands (docs/performance.md).
 
-    mcrt bench tables            # docs/performance.md's tables from results/bench/records.jsonl
-    mcrt bench tables --check    # exit 1 if the doc's tables or README's speed lines differ
+    mcrt bench tables            # docs/performance.md's tables, README.md's speed lines
+    mcrt bench tables --check    # exit 1 if either differs from results/bench/records.jsonl
     mcrt bench reference JOB.json --folder build/bench_mitsuba   # a cached converged reference
     mcrt bench errors build/bench_mitsuba/REF.json A.exr B.exr   # their errors against it
 
@@ -26,27 +26,22 @@ EXAMPLE = ("mcrt bench tables --check\n  mcrt bench reference job.json --spp 409
 def command_tables(args: argparse.Namespace) -> int:
     try:
         found = records.read(args.records)
-        document = args.doc.read_text(encoding="utf-8")
-        updated = tables.with_tables(document, found)
-        readme = args.readme.read_text(encoding="utf-8")
+        files = {path: path.read_text(encoding="utf-8") for path in (args.doc, args.readme)}
+        updated = {args.doc: tables.with_tables(files[args.doc], found),
+                   args.readme: tables.with_readme_speed_lines(files[args.readme], found)}
     except (OSError, ValueError) as error:
         print(f"mcrt bench: {error}", file=sys.stderr)
         return 2
-    readme_lines = tables.readme_speed_lines(found)
-    missing = [line for line in readme_lines if line not in readme.splitlines()]
+    stale = [path for path in files if updated[path] != files[path]]
     if args.check:
-        if updated != document:
-            print(f"mcrt bench: {args.doc}'s tables differ from {args.records}'s records; run "
+        for path in stale:
+            print(f"mcrt bench: {path} differs from {args.records}'s records; run "
                   f"`mcrt bench tables`", file=sys.stderr)
-        for line in missing:
-            print(f"mcrt bench: {args.readme} lacks the speed line: {line}", file=sys.stderr)
-        return 1 if updated != document or missing else 0
-    args.doc.write_text(updated, encoding="utf-8")
-    print(f"{args.doc}: tables from {len(found)} records of {args.records}")
-    if missing:
-        print(f"{args.readme}'s speed lines are not current; they should read:\n"
-              + "\n".join(readme_lines))
-        return 1
+        return 1 if stale else 0
+    for path in stale:
+        path.write_text(updated[path], encoding="utf-8")
+    print(f"{', '.join(map(str, files))}: tables from {len(found)} records of {args.records}"
+          f" ({', '.join(map(str, stale)) or 'nothing'} rewritten)")
     return 0
 
 
