@@ -33,7 +33,8 @@ def test_the_docs_tables_and_readme_speed_lines_are_the_generators():
 def test_current_is_the_latest_unloaded_record_per_machine_and_scene():
     found = [speed_record("2026-12-21T10:00Z", 1.0), speed_record("2026-12-22T10:00Z", 1.2),
              speed_record("2026-12-23T10:00Z", 0.5, loaded=True),
-             speed_record("2026-12-20T10:00Z", 2.0, scene="heavy-1m")]
+             speed_record("2026-12-20T10:00Z", 2.0, scene="heavy-1m"),
+             {**speed_record("2026-12-24T10:00Z", 3.0), "settings": {"means_agree": False}}]
     chosen = tables.current(found, "paths_per_second")
     assert [(record["date"], scene) for record, scene in chosen] == [
         ("2026-12-22T10:00Z", "cornell-box"), ("2026-12-20T10:00Z", "heavy-1m")]

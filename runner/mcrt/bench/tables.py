@@ -31,13 +31,14 @@ def scene_name(scene: str) -> str:
 
 def current(records: list[Record], kind: str) -> list[tuple[Record, str]]:
     """Per kind of machine (ISA, CPU) and scene, the latest record of `kind` that measured that
-    scene (an unloaded one first; among equal dates the later in the file), as (record, scene),
+    scene (an unloaded one first; among equal dates the later in the file; none whose mean
+    check failed: bench_mitsuba.py calls that comparison void), as (record, scene),
     ordered by ISA as EXPECTED_ISAS lists them, then CPU, then the scene's first appearance."""
     best: dict[tuple[str, str, str], tuple[tuple[bool, str, int], Record]] = {}
     scenes: list[str] = []
     for index, record in enumerate(records):
-        if record["kind"] != kind:
-            continue
+        if record["kind"] != kind or record["settings"].get("means_agree") is False:
+            continue   # a run whose renderers' mean images disagree compared other scenes
         rank = (not record.get("loaded", False), record["date"], index)
         for scene in dict.fromkeys(row["scene"] for row in record["rows"]):
             scenes += [] if scene in scenes else [scene]
