@@ -658,8 +658,13 @@ def committed_scenes():
         "furnace-glass.gltf": lambda: furnace_sphere(1.0, glass("glass")),
         "closed-sphere-albedo-0.5.gltf": closed_sphere,
         "closed-box-albedo-0.99.gltf": closed_box,
+        # The scale studies' boxes, 1e-12 to 1e12: float's range for ray tracing (ray_offset.h).
+        "cornell-box-scale-1e-12.gltf": lambda: cornell_box(place_scale=1e-12),
+        "cornell-box-scale-1e-8.gltf": lambda: cornell_box(place_scale=1e-8),
         "cornell-box-scale-1e-4.gltf": lambda: cornell_box(place_scale=1e-4),
         "cornell-box-scale-1e4.gltf": lambda: cornell_box(place_scale=1e4),
+        "cornell-box-scale-1e8.gltf": lambda: cornell_box(place_scale=1e8),
+        "cornell-box-scale-1e12.gltf": lambda: cornell_box(place_scale=1e12),
         "cornell-box-offset-1e5.gltf": lambda: cornell_box(place_offset=(1e5, 1e5, 1e5)),
         "cornell-box-tiny-light.gltf": lambda: cornell_box(light_area_scale=1e-6),
         "cornell-box-light-unseen.gltf": lambda: cornell_box(camera_eye=CORNELL_LIGHT_UNSEEN_EYE),

@@ -15,6 +15,7 @@
 #include "render/job.h"
 #include "render/renderer.h"
 #include "render/tiles.h"
+#include "scene/float_range.h"
 #include "scene/gltf_loader.h"
 
 namespace mcrt {
@@ -129,7 +130,8 @@ void bench_scene(const std::string& scene_path, const BenchOptions& options) {
                              {"resolution", {256, 256}},
                              {"spp", options.spp},
                              {"integrator", {{"max_depth", kBenchDepth}, {"nee", true}}}});
-  const SceneData scene = load_scene(job.scene);
+  SceneData scene = load_scene(job.scene);
+  scale_to_unit_extent(scene);  // as the render command traces it
   Renderer renderer(job, scene);
   std::printf("\n%s: %zu triangles, 256x256, %u spp, max_depth %d, NEE, independent sampler\n", scene_path.c_str(),
               scene.triangles.size(), options.spp, kBenchDepth);

@@ -13,6 +13,7 @@
 #include "mcrt_version.h"
 #include "render/job.h"
 #include "render/renderer.h"
+#include "scene/float_range.h"
 #include "scene/gltf_loader.h"
 
 namespace mcrt {
@@ -49,6 +50,7 @@ PreparedJob prepare(const std::string& source) {
   }
   check_output_targets(job, prepared.scene.files_read);
   require_memory_for(job, prepared.scene);
+  scale_to_unit_extent(prepared.scene);  // exact, image unchanged (scene/float_range.h)
   prepared.load_seconds = seconds_since(start);
   return prepared;
 }

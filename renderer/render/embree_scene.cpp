@@ -7,6 +7,8 @@
 
 #include <glm/geometric.hpp>
 
+#include "render/ray_offset.h"
+
 namespace mcrt {
 namespace {
 
@@ -138,7 +140,8 @@ void EmbreeScene::intersect(const glm::vec3* origins, const glm::vec3* direction
 
 SurfaceHit EmbreeScene::surface_hit(uint32_t triangle, float distance, float u, float v) const {
   const TriangleRecord& t = triangles_[triangle];
-  return SurfaceHit{triangle, distance, t.p0 + u * t.edge1 + v * t.edge2};
+  return SurfaceHit{triangle, distance, t.p0 + u * t.edge1 + v * t.edge2,
+                    interpolation_error(t.p0, t.edge1, t.edge2, u, v)};
 }
 
 void EmbreeScene::occluded(const Segment* segments, int count, bool* occluded) const {
@@ -149,8 +152,8 @@ void EmbreeScene::occluded(const Segment* segments, int count, bool* occluded) c
     const Segment& s = segments[i < count ? i : 0];
     if (i < count && ray_log_) ray_log_->push_back({s.from, s.to - s.from, RayKind::shadow});
     valid[i] = i < count ? -1 : 0;
-    // Unnormalized direction: t = 1 is `to`.
-    set_lane(rays, i, s.from, s.to - s.from, 1.0f);
+    // Unnormalized direction: t = 1 is `to`, and the segment stops short of it (ray_offset.h).
+    set_lane(rays, i, s.from, s.to - s.from, 1.0f - kShadowEpsilon);
   }
   RTCIntersectContext context;
   rtcInitIntersectContext(&context);

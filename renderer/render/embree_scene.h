@@ -53,6 +53,7 @@ struct SurfaceHit {
   uint32_t triangle;
   float distance;
   glm::vec3 point;  // interpolated from the triangle's vertices, not origin + t * direction
+  glm::vec3 error;  // per coordinate, how far `point` may lie off the triangle's plane (ray_offset.h)
 };
 
 class EmbreeScene {
@@ -70,7 +71,7 @@ class EmbreeScene {
   void intersect(const glm::vec3* origins, const glm::vec3* directions, int count, bool coherent,
                  SurfaceHit* hits, bool* found) const;
   // For segments[0..count), count <= kPacketSize, whether anything lies strictly between
-  // `from` and `to`: one rtcOccluded16 call, several times the throughput of rtcOccluded1.
+  // `from` and `to` (short of `to` by kShadowEpsilon of the segment, ray_offset.h): one rtcOccluded16 call, several times the throughput of rtcOccluded1.
   void occluded(const Segment* segments, int count, bool* occluded) const;
 
   const TriangleRecord& triangle(uint32_t triangle) const { return triangles_[triangle]; }

@@ -5,6 +5,7 @@
 
 #include <glm/geometric.hpp>
 
+#include "render/ray_offset.h"
 #include "render/sampling_math.h"
 
 namespace mcrt {
@@ -23,6 +24,9 @@ constexpr float kMaxSphericalArea = 6.22f;
 // area, and so its power, rounded by more than about 1 %.
 constexpr float kMinEdgeInFloatSteps = 256.0f;
 
+// A radiance below anything an image shows (1e-9 of a unit): light lost under it is not warned of.
+constexpr double kVisibleRadiance = 1e-9;
+
 float largest_coordinate(const glm::vec3& p) { return std::max({std::abs(p.x), std::abs(p.y), std::abs(p.z)}); }
 
 }  // namespace
@@ -31,10 +35,12 @@ Lights::Lights(const SceneData& scene, const EmbreeScene& geometry, LightSamplin
     : sampling_(sampling), light_of_triangle_(scene.triangles.size(), kNotALight) {
   std::vector<double> power;
   std::vector<float> area;
+  size_t below_float = 0;  // emitters whose area float cannot hold (under its smallest normal)
   for (uint32_t t = 0; t < scene.triangles.size(); ++t) {
     const Material& material = scene.materials[scene.triangle_material[t]];
     if (!material.is_emissive()) continue;
     const TriangleRecord& triangle = geometry.triangle(t);
+    below_float += !(triangle.area >= std::numeric_limits<float>::min());
     light_of_triangle_[t] = static_cast<uint32_t>(lights_.size());
     lights_.push_back({triangle.p0, triangle.edge1, triangle.edge2, triangle.normal, material.emission, 0.0f, 0.0f,
                        material.double_sided, 0.0, 0.0});
@@ -42,6 +48,13 @@ Lights::Lights(const SceneData& scene, const EmbreeScene& geometry, LightSamplin
     // Power of a Lambertian emitter: pi * L * area per emitting side.
     power.push_back(luminance(material.emission) * triangle.area * (material.double_sided ? 2.0 : 1.0) * kPi);
   }
+  // A light of 1e-25 m has an area of 1e-50, which float rounds to 0 (or a denormal, whose
+  // 1/area overflows): it would be sampled never (zero power) or with an infinite pdf. Either
+  // way its direct light is lost; said here, before the early return of a scene lit by it alone.
+  if (below_float > 0)
+    warnings_.push_back(std::to_string(below_float) +
+                        " emissive triangles with an area under float's smallest normal number (1.2e-38): "
+                        "their direct light is lost");
   double total = 0.0;
   for (double p : power) total += p;
   if (!(total > 0.0)) return;  // emitters without power are seen when hit, never sampled
@@ -64,13 +77,16 @@ Lights::Lights(const SceneData& scene, const EmbreeScene& geometry, LightSamplin
 }
 
 void Lights::check_float_range(const SceneData& scene) {
-  glm::vec3 low(std::numeric_limits<float>::max()), high(-std::numeric_limits<float>::max());
-  for (const glm::vec3& p : scene.positions) {
-    low = glm::min(low, p);
-    high = glm::max(high, p);
-  }
+  // The scene's extent over the vertices of its triangles: a vertex of a dropped triangle (an
+  // Inf, a 1e300) is no point a shading point can be at.
+  glm::dvec3 low(std::numeric_limits<double>::max()), high(-std::numeric_limits<double>::max());
+  for (const glm::uvec3& triangle : scene.triangles)
+    for (int corner = 0; corner < 3; ++corner) {
+      low = glm::min(low, glm::dvec3(scene.positions[triangle[corner]]));
+      high = glm::max(high, glm::dvec3(scene.positions[triangle[corner]]));
+    }
   // The largest squared distance a shading point can have from a light, in double.
-  const glm::dvec3 extent = glm::dvec3(high) - glm::dvec3(low);
+  const glm::dvec3 extent = scene.triangles.empty() ? glm::dvec3(0.0) : high - low;
   const double farthest_squared = glm::dot(extent, extent);
   size_t rounded = 0, overflowing = 0;
   for (const Light& light : lights_) {
@@ -80,8 +96,14 @@ void Lights::check_float_range(const SceneData& scene) {
     const float coordinate = std::max({largest_coordinate(light.p0), largest_coordinate(light.p0 + light.edge1),
                                        largest_coordinate(light.p0 + light.edge2)});
     rounded += shortest < kMinEdgeInFloatSteps * std::numeric_limits<float>::epsilon() * coordinate;
-    // The solid-angle pdf area_pdf * r^2 / cos, with a cosine down to 1e-3, must stay a float.
-    overflowing += !(double(light.area_pdf) * farthest_squared * 1e3 < std::numeric_limits<float>::max());
+    // The solid-angle pdf area_pdf * r^2 / cos, with a cosine down to 1e-3, overflows float at
+    // the farthest point. What is lost there is the light's share of the estimate, at most
+    // L cos A / r^2 < L * choice / FLT_MAX: it shows only for a radiance near float's range (a
+    // tiny light of fixed power). A far wall or a stray vertex lit by an ordinary light loses
+    // under 1e-37 of it, and renderer 0.4.0's warning that its light was lost was wrong.
+    const bool pdf_overflows = !(double(light.area_pdf) * farthest_squared * 1e3 < std::numeric_limits<float>::max());
+    const double lost_bound = double(luminance(light.radiance)) * light.choice / std::numeric_limits<float>::max();
+    overflowing += pdf_overflows && lost_bound > kVisibleRadiance;
   }
   if (rounded > 0)
     warnings_.push_back(std::to_string(rounded) +
@@ -90,7 +112,7 @@ void Lights::check_float_range(const SceneData& scene) {
   if (overflowing > 0)
     warnings_.push_back(std::to_string(overflowing) +
                         " emissive triangles so small that their light-sampling pdf overflows float: their direct "
-                        "light is lost");
+                        "light is lost at the far points of the scene");
 }
 
 Lights::SphericalTriangle Lights::spherical_triangle(const Light& light, const glm::vec3& p) const {
@@ -111,7 +133,7 @@ bool Lights::sample(const glm::vec3& p, glm::dvec2 u, LightSample& out) const {
   // The rescaling stays in double: the light's interval of the CDF may be narrow.
   const float u1 = unit_float((u.x - light.cdf_low) * light.inverse_width), u2 = unit_float(u.y);
   const SphericalTriangle seen = spherical_triangle(light, p);
-  glm::vec3 point;
+  float b1 = 0.0f, b2 = 0.0f;
   if (seen.area > 0.0f) {
     // Where the sampled direction meets the light's triangle (Moller-Trumbore barycentrics),
     // clamped onto it against rounding.
@@ -120,18 +142,19 @@ bool Lights::sample(const glm::vec3& p, glm::dvec2 u, LightSample& out) const {
     const float divisor = glm::dot(s1, light.edge1);
     if (divisor == 0.0f) return false;
     const glm::vec3 from_p0 = p - light.p0;
-    float b1 = std::clamp(glm::dot(from_p0, s1) / divisor, 0.0f, 1.0f);
-    float b2 = std::clamp(glm::dot(w, glm::cross(from_p0, light.edge1)) / divisor, 0.0f, 1.0f);
+    b1 = std::clamp(glm::dot(from_p0, s1) / divisor, 0.0f, 1.0f);
+    b2 = std::clamp(glm::dot(w, glm::cross(from_p0, light.edge1)) / divisor, 0.0f, 1.0f);
     if (b1 + b2 > 1.0f) {
       const float sum = b1 + b2;
       b1 /= sum;
       b2 /= sum;
     }
-    point = light.p0 + b1 * light.edge1 + b2 * light.edge2;
   } else {
     const glm::vec2 b = sample_triangle_barycentrics(u1, u2);
-    point = light.p0 + b.x * light.edge1 + b.y * light.edge2;
+    b1 = b.x;
+    b2 = b.y;
   }
+  const glm::vec3 point = light.p0 + b1 * light.edge1 + b2 * light.edge2;
   const glm::vec3 to_light = point - p;
   const float distance_squared = glm::dot(to_light, to_light);
   if (!(distance_squared > 0.0f)) return false;
@@ -144,6 +167,7 @@ bool Lights::sample(const glm::vec3& p, glm::dvec2 u, LightSample& out) const {
     cos_light = -cos_light;
   }
   out.point = point;
+  out.point_error = interpolation_error(light.p0, light.edge1, light.edge2, b1, b2);
   out.direction = wi;
   out.normal = normal;
   out.radiance = light.radiance;

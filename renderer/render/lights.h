@@ -18,6 +18,7 @@ namespace mcrt {
 
 struct LightSample {
   glm::vec3 point;
+  glm::vec3 point_error;  // how far `point` may lie off the light's plane (ray_offset.h)
   glm::vec3 direction;   // unit, from the shading point to `point`
   glm::vec3 normal;      // the emitting side's normal, facing the shading point
   glm::vec3 radiance;
@@ -78,7 +79,7 @@ class Lights {
     if (spherical_area > 0.0f) return light.choice / spherical_area;
     return light.area_pdf * distance_squared / cos_light;
   }
-  // Fills warnings_ for lights whose size or pdf float cannot represent.
+  // Adds to warnings_ the lights whose size or pdf float cannot represent.
   void check_float_range(const SceneData& scene);
 
   LightSampling sampling_;

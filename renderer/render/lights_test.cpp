@@ -5,6 +5,8 @@
 #include <cmath>
 
 #include <gtest/gtest.h>
+
+#include <limits>
 #include <glm/geometric.hpp>
 #include <glm/gtc/matrix_transform.hpp>
 
@@ -97,6 +99,26 @@ TEST(TinyLight, WarnsWhereFloatCannotRepresentTheLight) {
   const EmbreeScene overflowing_geometry(overflowing);
   ASSERT_EQ(Lights(overflowing, overflowing_geometry).warnings().size(), 1u);
   EXPECT_NE(Lights(overflowing, overflowing_geometry).warnings()[0].find("overflows"), std::string::npos);
+}
+
+TEST(TinyLight, AFarWallOrAStrayVertexLosesNoLightAndSaysNone) {
+  // Renderer 0.4.0 took the pdf's overflow at the scene's farthest point for a lost light: a
+  // wall 1e15 away, or an Inf vertex of a dropped triangle, made an ordinary light "lost".
+  SceneData far = light_over_floor(glm::vec3(0.0f), 1e-4f);
+  add_square(far, glm::vec3(1e15f, 0.0f, 0.0f), 1e14f, 0.0f, 0, /*down=*/false);
+  EXPECT_TRUE(Lights(far, EmbreeScene(far)).warnings().empty());
+  SceneData stray = light_over_floor(glm::vec3(0.0f), 1e-4f);
+  stray.positions.push_back(glm::vec3(std::numeric_limits<float>::infinity()));  // no triangle uses it
+  EXPECT_TRUE(Lights(stray, EmbreeScene(stray)).warnings().empty());
+}
+
+TEST(TinyLight, ALightWhoseAreaFloatCannotHoldWarns) {
+  // Half-size 1e-25: an area of 4e-50, zero in float, so zero power; 0.4.0 said nothing.
+  const SceneData lost = light_over_floor(glm::vec3(0.0f), 1e-25f);
+  const std::vector<std::string> warnings = Lights(lost, EmbreeScene(lost)).warnings();
+  ASSERT_EQ(warnings.size(), 1u);
+  EXPECT_NE(warnings[0].find("under float's smallest normal number"), std::string::npos) << warnings[0];
+  EXPECT_NE(warnings[0].find("direct light is lost"), std::string::npos) << warnings[0];
 }
 
 // Irradiance at `p` (normal `n`) from a polygon of uniform radiance `radiance`: Lambert's

@@ -82,7 +82,7 @@ glm::dvec3 PathTracer::trace_branch(const PixelSample& sample, SurfaceHit hit, g
     throughput = next_throughput;
 
     const glm::vec3 origin =
-        offset_ray_origin(hit.point, glm::dot(bsdf.direction, normal) >= 0.0f ? normal : -normal);
+        offset_ray_origin(hit.point, hit.error, glm::dot(bsdf.direction, normal) >= 0.0f ? normal : -normal);
     ++counters.bounce_rays;
     SurfaceHit next;
     if (!geometry_.intersect(origin, bsdf.direction, next)) {
@@ -121,7 +121,8 @@ void PathTracer::direct_light(const PixelSample& sample, uint32_t dimension, con
   ++counters.shadow_rays;
   const float weight =
       settings_.mis ? power_heuristic(light.pdf_solid_angle, lambert_pdf(cos_surface, settings_.hemisphere)) : 1.0f;
-  shadows.add(offset_ray_origin(hit.point, facing_normal), offset_ray_origin(light.point, light.normal),
+  shadows.add(offset_ray_origin(hit.point, hit.error, facing_normal),
+              offset_ray_origin(light.point, light.point_error, light.normal),
               throughput * lambert_f(material) * light.radiance * (cos_surface * weight / light.pdf_solid_angle));
 }
 

@@ -6,6 +6,7 @@
 #include "render/job.h"
 #include "render/render_counters.h"
 #include "render/renderer.h"
+#include "scene/float_range.h"
 #include "scene/gltf_loader.h"
 
 namespace mcrt::testing {
@@ -17,7 +18,8 @@ struct Rendered {
 
 inline Rendered render_job(const nlohmann::json& job_json, unsigned threads = 2) {
   const Job job = parse_job(job_json);
-  const SceneData scene = load_scene(job.scene);
+  SceneData scene = load_scene(job.scene);
+  scale_to_unit_extent(scene);  // as the render command traces it
   const Renderer renderer(job, scene);
   RenderCounters counters;
   Film film = renderer.render(threads, counters);

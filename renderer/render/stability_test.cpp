@@ -42,11 +42,15 @@ double rms_difference(const Film& a, const Film& b) {
 TEST(Stability, CornellBoxIsTheSameImageAtAnyScaleAndOffset) {
   // Same seed, so the same random numbers drive the same paths: with a robust ray offset the
   // images differ only where float rounding sends a path another way. A fixed epsilon would
-  // leak light (1e-4) or show acne (1e4, 1e5 from the origin): differences of the order of
-  // the image itself.
+  // leak light or show acne: renderer 0.4.0's 1/65536 near the origin made the 1e-8 box 27 %
+  // darker and the 1e-12 box black. Tolerance: a quarter of the image's own noise, rms, and
+  // the means within 4 combined standard errors, from 1e-12 to 1e12 (float's range for
+  // tracing: ray_offset.h, scene_range.h).
   const testing::Rendered base = render_job(cornell_job("cornell-box"));
   const double noise = noise_level(base.film);
-  for (const char* variant : {"cornell-box-scale-1e-4", "cornell-box-scale-1e4", "cornell-box-offset-1e5"}) {
+  for (const char* variant : {"cornell-box-scale-1e-12", "cornell-box-scale-1e-8", "cornell-box-scale-1e-4",
+                              "cornell-box-scale-1e4", "cornell-box-scale-1e8", "cornell-box-scale-1e12",
+                              "cornell-box-offset-1e5"}) {
     const testing::Rendered other = render_job(cornell_job(variant));
     EXPECT_LT(rms_difference(base.film, other.film), 0.25 * noise) << variant;
     EXPECT_EQ(other.counters.discarded_samples, 0u) << variant;

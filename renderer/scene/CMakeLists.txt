@@ -1,9 +1,9 @@
 # Scene loading: glTF 2.0 files -> SceneData (scene_data.h), through Debian's shared tinygltf
 # (its implementation is compiled into the library: never define TINYGLTF_IMPLEMENTATION here).
-add_library(mcrt_scene gltf_loader.cpp gltf_accessors.cpp gltf_materials.cpp scene_folder.cpp)
+add_library(mcrt_scene float_range.cpp gltf_loader.cpp gltf_accessors.cpp gltf_materials.cpp scene_folder.cpp)
 target_link_libraries(mcrt_scene PUBLIC mcrt_util glm::glm PRIVATE TinyGLTF::TinyGLTF)
 
-mcrt_add_test(gltf_loader_test gltf_loader_test.cpp)
+mcrt_add_test(gltf_loader_test gltf_loader_test.cpp float_range_test.cpp)
 target_link_libraries(gltf_loader_test PRIVATE mcrt_scene)
 mcrt_add_test(scene_folder_test scene_folder_test.cpp)
 target_link_libraries(scene_folder_test PRIVATE mcrt_scene TinyGLTF::TinyGLTF)

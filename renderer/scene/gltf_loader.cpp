@@ -21,6 +21,7 @@
 #include <glm/mat3x3.hpp>
 #include <tiny_gltf.h>
 
+#include "scene/float_range.h"
 #include "scene/gltf_accessors.h"
 #include "scene/gltf_materials.h"
 #include "scene/scene_folder.h"
@@ -228,6 +229,7 @@ class SceneBuilder {
     warnings_.add("KHR_lights_punctual lights ignored", model_.lights.size());
     if (scene_.triangles.empty()) throw InputError("scene", "no triangles to render");
     scene_.warnings = warnings_.lines();
+    for (std::string& warning : float_range_warnings(scene_)) scene_.warnings.push_back(std::move(warning));
     return std::move(scene_);
   }
 

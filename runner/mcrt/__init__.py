@@ -6,4 +6,4 @@ executors, worker, store). Reports, plots, the study page and the write-up read 
 (report, measurements, verdict, plot, html_report, study_report)."""
 
 # Released with the renderer: CMakeLists.txt's project() VERSION is the same number.
-__version__ = "0.4.0"
+__version__ = "0.5.0"
