@@ -497,9 +497,12 @@ def grade(made: list[Claim], alpha: float) -> list[Outcome]:
                   + "; ".join(point.text() for point in claim.points)
                   + f" — {tally or 'no points'} of {len(claim.points)}")
         estimates = [t.value() for t in own]
+        bounds = [bound for t in own for bound in t.interval()]
         noun = "slope" if claim.kind == "slope" else "ratio"
-        short = (f"{noun} {_span(estimates)} ({counts[HOLDS]}/{len(claim.points)} hold, "
-                 f"{counts[NOT_SETTLED]} not settled)")
+        # The estimates' span and the span of their intervals: every interval lies inside it.
+        within = f", intervals in [{min(bounds):.3g}, {max(bounds):.3g}]" if bounds else ""
+        short = (f"{noun} {_span(estimates)}{within} ({counts[HOLDS]}/{len(claim.points)} "
+                 f"hold, {counts[NOT_SETTLED]} not settled)")
         intervals: list[JsonObject] = []
         for point in claim.points:
             for i, test in enumerate(point.tests):
