@@ -11,7 +11,7 @@ from collections.abc import Sequence
 from pathlib import Path
 from typing import TYPE_CHECKING, NoReturn
 
-from . import __version__
+from . import __version__, recommend_command
 from .canonical import canonical_json, renderer_canonicalizer
 from .config import ConfigError, IntegrationStudy, expectation_errors, load_study
 from .executors import DEFAULT_WORKER_WAIT_S
@@ -345,6 +345,7 @@ EXAMPLES = {
     "plot": "mcrt plot default                       # results/plots/default/*.png",
     "write-up": "mcrt write-up default --results results",
     "studies": "mcrt studies\n  mcrt studies remove old-try",
+    "recommend": recommend_command.EXAMPLE,
     "query": "mcrt query \"SELECT algorithm, spp, AVG(rmse) FROM study_results WHERE study = ? "
              "GROUP BY 1, 2\" default --format csv",
 }
@@ -415,6 +416,10 @@ def _parser() -> argparse.ArgumentParser:
     studies.add_argument("action", nargs="?", choices=["list", "remove"], default="list")
     studies.add_argument("name", nargs="?", help="with remove: the study to remove")
     studies.set_defaults(handler=command_studies)
+    recommend = command("recommend", "race sampling settings on a scene within a time budget; "
+                                     "rank them by error per second (docs/recommend.md)")
+    recommend_command.add_arguments(recommend)
+    recommend.set_defaults(handler=recommend_command.run)
     query = with_db(command("query", "read-only SQL, parameters bound (docs/schema.md)"))
     query.add_argument("sql")
     query.add_argument("--format", choices=["table", "csv", "json"], default="table",

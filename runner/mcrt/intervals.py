@@ -149,3 +149,21 @@ def holm_levels(p_values: list[float], alpha: float) -> list[float]:
             stopped = level
         levels[index] = level if stopped is None else stopped
     return levels
+
+
+def log_ratio_of_means(mine: tuple[float, float, float], theirs: tuple[float, float, float],
+                       seeds: int) -> LogRatio | None:
+    """log(mine / theirs) of two independent estimates, each (mean, variance of that mean,
+    the variance's degrees of freedom): log_ratio's unpaired form for an estimate whose
+    variance is not the spread of per-seed values (e.g. summed over independent pixel blocks).
+    None when a mean is not positive or a dof is below 1."""
+    parts = []
+    for mean, variance, dof in (mine, theirs):
+        if not (math.isfinite(mean) and mean > 0 and math.isfinite(variance) and dof >= 1):
+            return None
+        parts.append((math.log(mean), variance / mean ** 2, dof))
+    (log_a, var_a, dof_a), (log_b, var_b, dof_b) = parts
+    variance = var_a + var_b
+    dof = variance ** 2 / (var_a ** 2 / dof_a + var_b ** 2 / dof_b) if variance > 0 \
+        else dof_a + dof_b
+    return LogRatio(log_a - log_b, math.sqrt(variance), dof, seeds, False)
