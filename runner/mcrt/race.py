@@ -78,21 +78,26 @@ class CostModel:
 
 def run_within_budget(requests: list[JobRequest], clock: BudgetClock, executor: Executor,
                       make_task: Callable[[JobRequest, float], RenderTask], costs: CostModel,
-                      render: Callable[[RenderTask], RenderOutcome] = run_render_task
+                      render: Callable[[RenderTask], RenderOutcome] = run_render_task,
+                      until_s: float | None = None
                       ) -> list[tuple[JobRequest, RenderOutcome]]:
     """Runs the requests in order, `executor.workers` at a time, each only if it is predicted
     to end before `clock.work_s`; returns (request, outcome) of every job that ran. Once one
     does not fit, nothing later in the list is started (they are interleaved by the caller, so
-    the cut falls on all candidates alike)."""
+    the cut falls on all candidates alike), then or later: the budget is spent. `until_s`, a
+    time before the budget's end, cuts this list alike but leaves the budget open."""
     done: list[tuple[JobRequest, RenderOutcome]] = []
     in_flight: dict[object, JobRequest] = {}
     queue = list(requests)
     while queue or in_flight:
         while queue and len(in_flight) < executor.workers and clock.stopped_at is None:
             request = queue[0]
-            predicted = costs.predict(request.candidate, request.spp)
-            if not clock.fits(predicted or 0.0):
+            predicted = costs.predict(request.candidate, request.spp) or 0.0
+            if not clock.fits(predicted):
                 clock.stopped_at = clock.now()
+                break
+            if until_s is not None and clock.now() + predicted > until_s:
+                queue.clear()
                 break
             queue.pop(0)
             clock.starts.append((clock.now(), predicted or 0.0))

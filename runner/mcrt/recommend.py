@@ -174,8 +174,11 @@ def run_race(race: Race, executor: Executor, make_task: Callable[[JobRequest, fl
         while True:
             racing = sorted(set(active) | {0})
             requests = race.requests(racing, spp, target)
-            for request, outcome in run_within_budget(requests, clock, executor, make_task,
-                                                      costs):
+            # A level's passes end with its share, except the pilot's and the last level's.
+            until = None if last or target == PILOT_PAIRS else level_began + share
+            finished = run_within_budget(requests, clock, executor, make_task, costs,
+                                         until_s=until)
+            for request, outcome in finished:
                 measurements.add(request, outcome, race.candidates[request.candidate].name)
             if any(measurements.pairs(c, spp) >= PILOT_PAIRS for c in racing):
                 race.reached = spp
@@ -185,7 +188,8 @@ def run_race(race: Race, executor: Executor, make_task: Callable[[JobRequest, fl
             active = race.eliminate(active, spp)
             if index == 0 and len(levels) == 1 and target == PILOT_PAIRS:
                 active = _add_combination(race, active, spp, canonicalize)
-            if not last and (len(active) <= 1 or clock.now() - level_began >= share):
+            if not last and (len(active) <= 1 or clock.now() >= level_began + share
+                             or until is not None and len(requests) > len(finished)):
                 break
             target *= 2
         if index == 0:
@@ -294,7 +298,8 @@ def rank(race: Race) -> list[Row]:
         cell = m.cells[(index, spp)]
         estimate = cell.mse(kept)
         mse = estimate[0] if estimate else None
-        how = race.dropped.get(index, f"raced to {spp} spp")
+        how = f"raced to {spp} spp, every ratio's reference" if index == 0 else \
+            race.dropped.get(index, f"raced to {spp} spp")
         row = Row(candidate, spp, len(cell.pair_maps), mse, math.exp(cell.log_cost()[0]),
                   1.0 if index == 0 else None, None, "baseline" if index == 0 else
                   "not settled", how)
