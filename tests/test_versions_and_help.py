@@ -8,7 +8,7 @@ import sys
 
 from conftest import REPO_ROOT, tiny_study
 
-COMMANDS = ["plan", "run", "report", "plot", "write-up", "studies", "query"]
+COMMANDS = ["plan", "run", "report", "plot", "write-up", "studies", "recommend", "query"]
 
 
 def test_versions_agree_with_what_the_results_record(mcrt, renderer):

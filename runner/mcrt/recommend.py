@@ -24,6 +24,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 from .candidates import (
+    BASELINE,
     SETTINGS,
     Candidate,
     CandidateError,
@@ -107,18 +108,22 @@ class Race:
     reached: int | None = None   # the highest spp the race rendered pairs at
 
     def requests(self, racing: list[int], spp: int, target_pairs: int) -> list[JobRequest]:
-        """Pairs topping each racing candidate up to `target_pairs`, interleaved A B C A B C
-        so that a slow spell of the machine falls on all alike (as the cost phase does)."""
-        wanted = {c: max(0, target_pairs - self.measurements.pairs(c, spp)) for c in racing}
+        """Pairs topping each racing candidate up to `target_pairs`: first each one's pilot,
+        candidate by candidate (so that where few jobs fit, as on a heavy scene, the first
+        candidates get whole pilots rather than every candidate half of one), then the rest
+        interleaved A B C A B C, so that a slow spell of the machine falls on all alike (as
+        the cost phase does)."""
+        have = {c: self.measurements.pairs(c, spp) for c in racing}
+        order = [c for c in racing for _ in range(max(0, PILOT_PAIRS - have[c]))]
+        extra = {c: max(0, target_pairs - max(have[c], PILOT_PAIRS)) for c in racing}
+        order += [c for round_index in range(max(extra.values(), default=0)) for c in racing
+                  if round_index < extra[c]]
         requests = []
-        for round_index in range(max(wanted.values(), default=0)):
-            for candidate in racing:
-                if round_index < wanted[candidate]:
-                    for _ in range(2):
-                        requests.append(JobRequest(candidate, spp, self.next_seed,
-                                                   self.next_pair))
-                        self.next_seed += 1
-                    self.next_pair += 1
+        for candidate in order:
+            for _ in range(2):
+                requests.append(JobRequest(candidate, spp, self.next_seed, self.next_pair))
+                self.next_seed += 1
+            self.next_pair += 1
         return requests
 
     def eliminate(self, active: list[int], spp: int) -> list[int]:
@@ -434,7 +439,8 @@ def recommend(options: Options, executor: Executor | None = None, began: float |
         if own_executor:
             executor.close()
     rows = rank(race)
-    measured = [row for row in rows if row.ratio is not None]
+    measured = [row for row in rows
+                if row.ratio is not None and row.candidate.name != BASELINE]
     if not measured:
         failures = [f for f in race.measurements.failures if "timed out" not in f]
         raise RuntimeError(
