@@ -40,7 +40,7 @@ from .paths import find_renderer, renderer_version
 from .quoting import short
 from .race import BudgetClock, CostModel, JobRequest, run_within_budget, task_maker
 from .recommend_output import draw_figure, plot_error_vs_time, scene_stem, study_config
-from .scene_bundle import load_scene_bundle
+from .scene_bundle import SceneBundle, load_scene_bundle
 from .seed_variance import (
     METRICS,
     PILOT_PAIRS,
@@ -362,9 +362,11 @@ def _check_options(options: Options) -> None:
         raise RecommendError("--jobs", f"expected an integer >= 1, got {options.workers}")
 
 
-def _probe_scene(options: Options, base_job: JsonObject, renderer: str) -> list[str]:
-    """A 1x1 render of the baseline: the renderer judges the scene and the job; returns its
-    warnings. A scene without an emitter is refused: its images are black, nothing to race."""
+def _probe_scene(options: Options, base_job: JsonObject, renderer: str
+                 ) -> tuple[SceneBundle, list[str]]:
+    """A 1x1 render of the baseline: the renderer judges the scene and the job; returns the
+    scene's bundle and the renderer's warnings. A scene without an emitter is refused: its
+    images are black, there is nothing to race."""
     try:
         bundle = load_scene_bundle(options.scene)
     except ValueError as error:
@@ -386,14 +388,15 @@ def _probe_scene(options: Options, base_job: JsonObject, renderer: str) -> list[
                              "black and there is no error to compare; add an emissive material"
                              + (f" (the renderer also says: {'; '.join(warnings[:-1])})"
                                 if len(warnings) > 1 else ""))
-    return warnings
+    return bundle, warnings
 
 
 def recommend(options: Options, executor: Executor | None = None, began: float | None = None
               ) -> Recommendation:
     """Races the candidates on the scene within options.budget_s seconds from `began` (a
     time.monotonic() value; default now: the command passes its process's start) and ranks
-    them. Raises RecommendError on bad input, before any race."""
+    them. Raises RecommendError on bad input, before any race; RuntimeError when not even
+    the baseline's and one other candidate's pilots fit in the budget."""
     began = time.monotonic() if began is None else began
     _check_options(options)
 
@@ -405,7 +408,7 @@ def recommend(options: Options, executor: Executor | None = None, began: float |
     base_job: JsonObject = {"scene": str(Path(options.scene).resolve())}
     if options.max_depth is not None:
         base_job["integrator"] = {"max_depth": options.max_depth}
-    warnings = _probe_scene(options, base_job, renderer)
+    bundle, warnings = _probe_scene(options, base_job, renderer)
     for warning in warnings:
         print(f"warning: {options.scene}: {warning}", file=sys.stderr)
     canonicalize = renderer_canonicalizer(renderer)
@@ -414,7 +417,6 @@ def recommend(options: Options, executor: Executor | None = None, began: float |
                       if options.candidates_file else default_candidates(base_job, canonicalize))
     except CandidateError as error:
         raise RecommendError("--candidates", str(error)) from error
-    bundle = load_scene_bundle(options.scene)
     for _ in range(2):   # the first also imports matplotlib and loads its fonts
         drawn = time.monotonic()
         draw_figure(lambda axes: axes.errorbar([1, 2], [1, 2], yerr=[0.1, 0.1]), io.BytesIO())
