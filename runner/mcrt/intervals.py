@@ -92,20 +92,22 @@ def log_ratio(mine: Mapping[int, float], theirs: Mapping[int, float], log_space:
                 for seed in sorted(mine)]
         return LogRatio(statistics.fmean(logs), standard_error(logs), len(logs) - 1,
                         len(logs), True)
-    # Unpaired: on each side the log of its mean and that log's variance, by the delta method
-    # (s.e. / mean) for values, directly for logs; then Welch-Satterthwaite's dof.
-    parts = []
-    for side in (mine, theirs):
-        side_values = list(side.values())
-        mean = statistics.fmean(side_values)
-        spread = standard_error(side_values)
-        parts.append((mean if log_space else math.log(mean),
-                      spread ** 2 if log_space else (spread / mean) ** 2, len(side_values)))
-    (log_a, var_a, n_a), (log_b, var_b, n_b) = parts
-    variance = var_a + var_b
-    dof = variance ** 2 / (var_a ** 2 / (n_a - 1) + var_b ** 2 / (n_b - 1)) if variance > 0 \
-        else float(n_a + n_b - 2)
-    return LogRatio(log_a - log_b, math.sqrt(variance), dof, min(n_a, n_b), False)
+    # Unpaired: the two means' log ratio by the delta method (log_ratio_of_means); for logs,
+    # the difference of their means, its variance theirs, directly.
+    sides = [(statistics.fmean(side.values()), standard_error(list(side.values())) ** 2,
+              len(side) - 1) for side in (mine, theirs)]
+    seeds = min(len(mine), len(theirs))
+    if not log_space:
+        return log_ratio_of_means(sides[0], sides[1], seeds)
+    (log_a, var_a, dof_a), (log_b, var_b, dof_b) = sides
+    return LogRatio(log_a - log_b, math.sqrt(var_a + var_b),
+                    _welch_dof(var_a, dof_a, var_b, dof_b), seeds, False)
+
+
+def _welch_dof(var_a: float, dof_a: float, var_b: float, dof_b: float) -> float:
+    """Welch-Satterthwaite's degrees of freedom of a sum of two variance estimates."""
+    total = var_a + var_b
+    return total ** 2 / (var_a ** 2 / dof_a + var_b ** 2 / dof_b) if total > 0 else dof_a + dof_b
 
 
 @dataclass(frozen=True)
@@ -159,3 +161,19 @@ def holm_levels(p_values: list[float], alpha: float) -> list[float]:
             stopped = level
         levels[index] = level if stopped is None else stopped
     return levels
+
+
+def log_ratio_of_means(mine: tuple[float, float, float], theirs: tuple[float, float, float],
+                       seeds: int) -> LogRatio | None:
+    """log(mine / theirs) of two independent estimates, each (mean, variance of that mean,
+    the variance's degrees of freedom): log_ratio's unpaired form for an estimate whose
+    variance is not the spread of per-seed values (e.g. summed over independent pixel blocks).
+    None when a mean is not positive or a dof is below 1."""
+    parts = []
+    for mean, variance, dof in (mine, theirs):
+        if not (math.isfinite(mean) and mean > 0 and math.isfinite(variance) and dof >= 1):
+            return None
+        parts.append((math.log(mean), variance / mean ** 2, dof))
+    (log_a, var_a, dof_a), (log_b, var_b, dof_b) = parts
+    return LogRatio(log_a - log_b, math.sqrt(var_a + var_b),
+                    _welch_dof(var_a, dof_a, var_b, dof_b), seeds, False)
