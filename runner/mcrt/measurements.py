@@ -22,6 +22,7 @@ import numpy as np
 from . import exr
 from .canonical import JsonObject, get_path
 from .config import DEFAULT_RANKING_METRIC, METRICS
+from .references import noise_corrected_mse
 from .store import Store
 
 DEFAULT_METRIC = "rmse"
@@ -469,12 +470,13 @@ def _seed_result(row: sqlite3.Row, algorithm: str, keys: list[str], reference: R
                  ) -> SeedResult:
     metrics = {name: row[name] for name in METRICS
                if name in row.keys() and row[name] is not None}
-    if row["corrected_mse"] is not None:
-        metrics["corrected_rmse"] = math.sqrt(max(row["corrected_mse"], 0.0))
-    masked_noise = row["reference_noise_variance_masked"]
-    if row["rmse_masked"] is not None and masked_noise is not None:
-        metrics["corrected_rmse_masked"] = math.sqrt(max(row["rmse_masked"] ** 2 - masked_noise,
-                                                         0.0))
+    # The one noise correction (references.noise_corrected_mse), on the whole image and on the
+    # pixels the emitter mask keeps, each with the reference's noise over the same pixels.
+    for name, noise in (("rmse", "reference_noise_variance"),
+                        ("rmse_masked", "reference_noise_variance_masked")):
+        corrected = None if row[name] is None else noise_corrected_mse(row[name] ** 2, row[noise])
+        if corrected is not None:
+            metrics[NOISE_CORRECTED[name]] = math.sqrt(max(corrected, 0.0))
     mean_error = row["mean_error"]
     job = json.loads(row["job_json"])
     return SeedResult(algorithm, _axis_values(keys, job, row["variant"]),
