@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <climits>
+#include <cstdint>
 #include <cstring>
 #include <cmath>
 #include <fstream>
@@ -19,6 +20,7 @@
 #include <glm/gtc/quaternion.hpp>
 #include <glm/gtc/type_ptr.hpp>
 #include <glm/mat3x3.hpp>
+#include <nlohmann/json.hpp>
 #include <tiny_gltf.h>
 
 #include "scene/float_range.h"
@@ -77,12 +79,27 @@ std::string short_parser_error(const std::string& error) {
   return joined.empty() ? "unreadable" : joined;
 }
 
+// Each external buffer's byteLength, told to `folder` before tinygltf reads the file, which it
+// would otherwise read whole (gigabytes behind a byteLength of 12) before comparing.
+void expect_buffer_sizes(std::string_view json, SceneFolder& folder) {
+  const nlohmann::json document = nlohmann::json::parse(json, nullptr, false);
+  if (!document.is_object() || !document.contains("buffers") || !document["buffers"].is_array()) return;
+  for (const nlohmann::json& buffer : document["buffers"]) {
+    if (!buffer.is_object() || !buffer.contains("uri") || !buffer["uri"].is_string()) continue;
+    if (!buffer.contains("byteLength") || !buffer["byteLength"].is_number_unsigned()) continue;
+    const std::string uri = buffer["uri"].get<std::string>();
+    if (uri.substr(0, 5) == "data:") continue;
+    folder.expect_at_most(uri, buffer["byteLength"].get<uint64_t>() + 3);
+  }
+}
+
 tinygltf::Model parse_gltf(std::string_view bytes, SceneFolder& folder, WarningTally& warnings) {
   if (bytes.size() > UINT_MAX) throw InputError("size", "at most 4 GiB");
   const auto size = static_cast<unsigned int>(bytes.size());
   // Binary glTF starts with the magic "glTF" (glTF 2.0 spec, 4.4.2); anything else is JSON.
   const bool binary = bytes.substr(0, 4) == "glTF";
   require_nesting_at_most(json_text(bytes, binary), kMaxGltfNesting, "JSON");
+  expect_buffer_sizes(json_text(bytes, binary), folder);
   tinygltf::TinyGLTF parser;
   size_t skipped_images = 0;
   parser.SetImageLoader(&skip_image_decoding, &skipped_images);
@@ -463,6 +480,11 @@ SceneData load_scene(const std::filesystem::path& path) {
   std::error_code not_regular;
   if (!file || !std::filesystem::is_regular_file(path, not_regular)) {
     throw InputError(path.string(), "cannot be read as a file");
+  }
+  const uintmax_t size = std::filesystem::file_size(path, not_regular);
+  if (!not_regular && size > SceneFolder::kMaxFileBytes) {
+    throw InputError(path.string(), std::to_string(size) + " bytes, more than the 2 GiB a scene file may have; "
+                                    "refused before reading");
   }
   const std::string bytes{std::istreambuf_iterator<char>(file), std::istreambuf_iterator<char>()};
   if (file.bad()) throw InputError(path.string(), "read error");

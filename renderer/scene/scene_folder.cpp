@@ -69,6 +69,14 @@ fs::path SceneFolder::resolve(std::string_view uri) const {
   return resolved;
 }
 
+void SceneFolder::expect_at_most(std::string_view uri, uintmax_t bytes) {
+  try {
+    size_limits_[resolve(uri)] = {std::string(uri), std::min(bytes, kMaxFileBytes)};
+  } catch (const InputError&) {
+    // Refused or missing: the parse reports it through expand().
+  }
+}
+
 bool SceneFolder::is_inside(const fs::path& canonical) const {
   const auto [in_folder, in_path] = std::mismatch(folder_.begin(), folder_.end(), canonical.begin(), canonical.end());
   return in_folder == folder_.end() && in_path != canonical.end();
@@ -109,6 +117,20 @@ bool SceneFolder::read(std::vector<unsigned char>* out, std::string* error, cons
   // Only what expand() returned: canonical paths inside the folder.
   if (path.empty() || !folder.is_inside(fs::path(path))) {
     *error = "outside the scene's folder";
+    return false;
+  }
+  std::error_code size_error;
+  const uintmax_t size = fs::file_size(path, size_error);
+  const auto limit = folder.size_limits_.find(fs::path(path));
+  const uintmax_t allowed = limit == folder.size_limits_.end() ? kMaxFileBytes : limit->second.second;
+  if (!size_error && size > allowed) {
+    const std::string uri = limit == folder.size_limits_.end() ? fs::path(path).filename().string() : limit->second.first;
+    const std::string what = std::to_string(size) + " bytes, more than " +
+                             (limit == folder.size_limits_.end() ? "the 2 GiB a scene file may have"
+                                                                 : "its buffer's byteLength and 3 bytes of padding (" +
+                                                                       std::to_string(allowed) + ")");
+    if (!folder.refusal_) folder.refusal_ = InputError("uri " + quoted_prefix(uri), what + "; refused before reading");
+    *error = "too large";
     return false;
   }
   std::ifstream file(path, std::ios::binary);

@@ -7,10 +7,13 @@
 // through the callbacks below, so it can open nothing else (it would also try the working
 // directory, which the callbacks refuse). Refusals quote a short prefix of the URI and say
 // nothing about files outside the folder (neither whether they exist nor their size).
+#include <cstdint>
 #include <filesystem>
+#include <map>
 #include <optional>
 #include <string>
 #include <string_view>
+#include <utility>
 #include <vector>
 
 #include <tiny_gltf.h>
@@ -37,6 +40,14 @@ class SceneFolder {
   // URI back out of that.
   std::string base_dir() const { return folder_.string(); }
 
+  // The most bytes a scene file, or any file it names, may have: a file is sized before it is
+  // read, so a huge (or sparse) file is refused instead of exhausting memory. 2 GiB, half of
+  // what tinygltf's 32-bit sizes hold; the heaviest shipped scene is 36 MB.
+  static constexpr uintmax_t kMaxFileBytes = uintmax_t(1) << 31;
+  // A buffer's file may be no longer than its byteLength and 3 bytes of padding (glTF 2.0
+  // spec, 3.6.1.2): recorded before the parse, checked before the read.
+  void expect_at_most(std::string_view uri, uintmax_t bytes);
+
   // The first URI refused during a parse (tinygltf turns it into "File not found", or for an
   // image only into a warning; the caller reports this instead).
   const std::optional<InputError>& refusal() const { return refusal_; }
@@ -51,6 +62,7 @@ class SceneFolder {
   bool is_inside(const std::filesystem::path& canonical) const;
 
   std::filesystem::path folder_;
+  std::map<std::filesystem::path, std::pair<std::string, uintmax_t>> size_limits_;  // canonical -> (uri, bytes)
   std::optional<InputError> refusal_;
   std::vector<std::filesystem::path> files_read_;
 };
