@@ -15,15 +15,18 @@ from . import __version__
 from .canonical import canonical_json, renderer_canonicalizer
 from .config import ConfigError, IntegrationStudy, expectation_errors, load_study
 from .executors import DEFAULT_WORKER_WAIT_S
+from .output_escaping import csv_cell
 from .paths import (
     DEFAULT_DB,
     RENDERER_HELP,
     ResultsFolder,
     ResultsUnwritable,
+    UnreadableImage,
     find_renderer,
     renderer_version,
     report_files_unwritable,
 )
+from .report_tables import TABLE_NAMES
 from .suites import suite_plan_errors
 
 if TYPE_CHECKING:   # imported where used: `mcrt --help` starts without them
@@ -36,12 +39,12 @@ EXIT_BAD_INPUT = 2
 EXIT_INTERRUPTED = 130   # 128 + SIGINT, as a shell reports Ctrl-C
 QUERY_TIMEOUT_S = 10.0
 QUERY_MAX_ROWS = 10_000
+MAX_WAIT_S = 7 * 24 * 3600.0   # the longest --timeout or --worker-wait taken
 
 
 def _load_plan(args: argparse.Namespace) -> "tuple[PlannedStudy, Path]":
     """Config -> validated plan, or exit 2 with every error listed and nothing run."""
-    from .job_check import check_jobs_with_renderer
-    from .study_run import plan_study
+    from .plan_limit import plan_size_error
 
     try:
         study = load_study(args.config)
@@ -50,6 +53,16 @@ def _load_plan(args: argparse.Namespace) -> "tuple[PlannedStudy, Path]":
         _fail(args.config, error.errors)
     except FileNotFoundError as error:
         _fail("renderer", [str(error)])
+    try:
+        too_large = plan_size_error(study)
+    except ValueError as error:   # a bad MCRT_MAX_JOBS
+        too_large = str(error)
+    if too_large:   # counted before a single job is built: one line, exit 2
+        print(f"{args.config}: {too_large}", file=sys.stderr)
+        sys.exit(EXIT_BAD_INPUT)
+    from .job_check import check_jobs_with_renderer   # numpy and the rest: after the count
+    from .study_run import plan_study
+
     plan = plan_study(study, renderer_version(renderer), renderer_canonicalizer(str(renderer)))
     labels = sorted({planned.algorithm for planned, _, _ in plan.jobs})
     errors = expectation_errors(study.raw.get("expectations"), labels)
@@ -244,15 +257,50 @@ def _write_run_outputs(args: argparse.Namespace, store: "Store", report: "Report
         print(f"page: {write_html_report(store, report, page, plot_paths)}")
 
 
+def _write_report(args: argparse.Namespace, report: "Report") -> None:
+    """md: one document. csv and json: one table per output (a csv reader takes one table per
+    file): `--table NAME` (csv default: cells), or with -o DIR every table as DIR/NAME.csv."""
+    from .report import FORMATS, format_csv, format_json, output_tables
+
+    if args.format == "md":
+        if args.table:
+            _fail("--table", ["for --format csv or json (md holds every table)"])
+        sys.stdout.write(FORMATS["md"](report, per_seed=args.per_seed))
+        return
+    tables = output_tables(report, args.per_seed)
+    if args.table and args.table not in tables:
+        _fail("--table", [f"study {args.study} has no {args.table} table; it has "
+                          f"{', '.join(tables)}"])
+
+    def formatted(table: str | None) -> str:
+        if args.format == "json":
+            return format_json(report, args.per_seed, table)
+        return format_csv(report, args.per_seed, table or "cells")
+
+    if not args.output:
+        sys.stdout.write(formatted(args.table))
+        if args.format == "csv" and not args.table and len(tables) > 1:
+            print(f"mcrt report: the cells table; the others with --table "
+                  f"({', '.join(list(tables)[1:])}) or all with -o DIR", file=sys.stderr)
+        return
+    folder = Path(args.output)
+    with report_files_unwritable(args.db, folder):
+        folder.mkdir(parents=True, exist_ok=True)
+        for table in [args.table] if args.table else list(tables):
+            path = folder / f"{table}.{args.format}"
+            path.write_text(formatted(table))
+            print(path)
+
+
 def command_report(args: argparse.Namespace) -> None:
-    from .report import FORMATS, build_report
+    from .report import build_report
 
     store = _open_store(args, read_only=True)
     if store.study_id(args.study) is None:
         _fail("STUDY", [f"no study named {args.study!r} in {args.db}"])
     report = build_report(store, args.study)
     if not args.html:
-        sys.stdout.write(FORMATS[args.format](report, per_seed=args.per_seed))
+        _write_report(args, report)
         return
     from .html_report import write_html_report
     from .plot import plot_study
@@ -292,6 +340,10 @@ def command_query(args: argparse.Namespace) -> int:
     except QueryStopped as stop:
         print(f"mcrt query: {stop}; no rows shown", file=sys.stderr)
         return EXIT_INTERRUPTED if stop.interrupted else 1
+    except MemoryError:   # rows or values past this machine's memory (--max-rows bounds rows)
+        print("mcrt query: out of memory; no rows shown (fewer --max-rows, or smaller values)",
+              file=sys.stderr)
+        return 1
     except sqlite3.Error as error:
         _fail("SQL", [str(error)])
     rows = fetched[:args.max_rows]
@@ -300,8 +352,8 @@ def command_query(args: argparse.Namespace) -> int:
             print(json.dumps(dict(zip(header, row, strict=True))))
     elif args.format == "csv":
         writer = csv.writer(sys.stdout, lineterminator="\n")
-        writer.writerow(header)
-        writer.writerows(rows)
+        writer.writerow([csv_cell(name) for name in header])
+        writer.writerows([[csv_cell(value) for value in row] for row in rows])
     else:
         texts = [["" if value is None else str(value) for value in row] for row in rows]
         widths = [max([len(name)] + [len(row[i]) for row in texts])
@@ -393,8 +445,11 @@ def _parser() -> argparse.ArgumentParser:
     report.add_argument("--per-seed", action="store_true", help="one row per finished job")
     report.add_argument("--html", action="store_true",
                         help="write the self-contained study page (docs/html-report.md)")
-    report.add_argument("-o", "--output", help="folder for --html (default "
-                                               "html/STUDY beside the database)")
+    report.add_argument("--table", choices=TABLE_NAMES,
+                        help="with csv or json: the one table to print (csv default: cells)")
+    report.add_argument("-o", "--output", help="folder for --html (default html/STUDY beside "
+                                               "the database); with csv or json: one file per "
+                                               "table there, NAME.csv or NAME.json")
     report.add_argument("--all-seeds", action="store_true",
                         help="with --html: every seed in the viewer, not only the lowest")
     report.set_defaults(handler=command_report)
@@ -432,14 +487,22 @@ def main(argv: Sequence[str] | None = None) -> int:
     args = _parser().parse_args(argv)
     if getattr(args, "jobs", None) is not None and args.jobs < 1:
         _fail("--jobs", [f"expected an integer >= 1, got {args.jobs}"])
-    if getattr(args, "timeout", None) is not None and args.timeout <= 0:
-        _fail("--timeout", [f"expected seconds > 0, got {args.timeout}"])
+    # Written so that nan fails too; inf and 1e300 are no timeout a clock or a kill can keep.
+    for option in ("timeout", "worker_wait"):
+        seconds = getattr(args, option, None)
+        if seconds is not None and not 0 < seconds <= MAX_WAIT_S:
+            _fail(f"--{option.replace('_', '-')}",
+                  [f"expected seconds in (0, {MAX_WAIT_S:g}] (a week), got {seconds}"])
     if getattr(args, "max_rows", 1) < 1:
         _fail("--max-rows", [f"expected an integer >= 1, got {args.max_rows}"])
     try:
         code = args.handler(args) or 0
         sys.stdout.flush()   # here, so a closed pipe is caught below and not at exit
         return code
+    except UnreadableImage as error:   # a truncated or overwritten EXR among the results
+        print(f"mcrt: {error}; `mcrt run` of the study's config renders it again (a render whose "
+              f"file fails its checksum is redone)", file=sys.stderr)
+        return 1
     except ResultsUnwritable as error:   # a full or read-only results folder: nothing is lost
         print(f"mcrt: {error}", file=sys.stderr)
         return 1

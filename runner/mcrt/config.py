@@ -36,6 +36,9 @@ RUNNER_OWNED = {"threads": "set by the runner (one thread per job)",
                 "seed": "set from the study's `seeds`"}
 MAX_SPP = 1048576
 DEFAULT_SEED_BASE = 1_000_000   # reference chunk seeds start here, far from study seeds
+MAX_SEED = 2**63 - 1            # the renderer's largest seed (renderer/render/job.cpp)
+# fullmatch, never match: `$` also matches before a trailing newline ("abc\n" would pass and
+# make a folder html/abc\n/).
 NAME_PATTERN = re.compile(r"^[a-z0-9][a-z0-9._-]{0,63}$")
 
 
@@ -289,7 +292,7 @@ def _check_variants(variants: Json, axes: dict[str, list[Json]], errors: list[st
             errors.append(f"{where}: expected an object with a `name`, got {_describe(variant)}")
             continue
         name = variant.get("name")
-        if not (isinstance(name, str) and NAME_PATTERN.match(name)):
+        if not (isinstance(name, str) and NAME_PATTERN.fullmatch(name)):
             errors.append(f"{where}.name: expected a name matching {NAME_PATTERN.pattern}, got "
                           f"{_describe(name)}")
         elif name in names:
@@ -350,8 +353,11 @@ def _check_reference(reference: Json, config_path: Path, scenes: dict[str, Scene
         errors.append(f"reference.chunks: {chunks} chunks need reference.spp >= {chunks}")
     if not isinstance(sampler, dict):
         errors.append(f"reference.sampler: expected a sampler object, got {_describe(sampler)}")
-    if not (_is_int(seed_base) and seed_base >= 1):
-        errors.append(f"reference.seed_base: expected an integer >= 1, got {_describe(seed_base)}")
+    # Chunk i renders with seed seed_base + i, and the renderer takes seeds up to 2^63 - 1.
+    highest = MAX_SEED - (chunks - 1 if _is_int(chunks) and 2 <= chunks <= 1024 else 1023)
+    if not (_is_int(seed_base) and 1 <= seed_base <= highest):
+        errors.append(f"reference.seed_base: expected an integer in 1..{highest} (chunk seeds "
+                      f"seed_base + chunk index must stay below 2^63), got {_describe(seed_base)}")
         seed_base = DEFAULT_SEED_BASE
     scene = reference.get("scene")
     if scene is not None:
@@ -426,7 +432,11 @@ def check_scenes(entries: list[tuple[str, Json]], config_path: Path, errors: lis
             errors.append(f"{where}: expected the path of a .gltf/.glb file, got "
                           f"{_describe(value)}")
             continue
-        path = resolve_scene(config_path, value).resolve()
+        try:
+            path = resolve_scene(config_path, value).resolve()
+        except OSError as error:   # e.g. a 5000-character name: one line, the path quoted short
+            errors.append(f"{where}: {quote(value)} cannot be opened: {error.strerror or error}")
+            continue
         if path.stem in stems:
             errors.append(f"{where}: its file stem {quote(path.stem)}, the scene's label in "
                           f"reports, is also {stems[path.stem]}'s")
@@ -460,7 +470,7 @@ def _check_common(raw: JsonObject, keys: set[str], errors: list[str]) -> None:
     for key in sorted(set(raw) - keys):
         errors.append(f"{key}: unknown key (expected one of {', '.join(sorted(keys))})")
     name = raw.get("name")
-    if not (isinstance(name, str) and NAME_PATTERN.match(name)):
+    if not (isinstance(name, str) and NAME_PATTERN.fullmatch(name)):
         errors.append(f"name: expected a name matching {NAME_PATTERN.pattern}, got "
                       f"{_describe(name)}")
     claim = raw.get("claim")

@@ -39,10 +39,18 @@ def renderer_version(renderer: Path) -> str:
     return completed.stdout.strip()
 
 
+class UnreadableImage(Exception):
+    """An EXR in the results that cannot be decoded (truncated, overwritten, not an EXR)."""
+
+
 class ResultsUnwritable(Exception):
     """A write below the results folder failed: a full disk, a read-only mount. The run stops at
     once, since every later write would fail alike; every result recorded stays, and the jobs in
     hand are claimed again by the next run, which sees this process gone."""
+
+
+class OutsideResults(ResultsUnwritable, ValueError):
+    """A path below the results folder that a symbolic link points outside it."""
 
 
 @contextlib.contextmanager
@@ -71,7 +79,12 @@ class ResultsFolder:
     def inside(self, *parts: str) -> Path:
         path = self.root.joinpath(*parts).resolve()
         if not path.is_relative_to(self.root):
-            raise ValueError(f"{path} is outside the results folder {self.root}")
+            # A symbolic link among the results' subfolders: one line, as for any unwritable
+            # folder (ResultsUnwritable), never a write through it.
+            raise OutsideResults(
+                f"{self.root.joinpath(*parts)} resolves to {path}, outside the results folder "
+                f"{self.root} (through a symbolic link): the runner writes and reads only inside "
+                f"it; replace the link with a folder, or use another --db")
         return path
 
     def render_path(self, identity: str) -> Path:

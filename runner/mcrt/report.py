@@ -10,6 +10,7 @@ from dataclasses import asdict, dataclass, field
 
 from .canonical import Json, JsonObject
 from .measurements import Measurements, common_times, study_measurements, study_scenes
+from .output_escaping import csv_cell, markdown_cell, markdown_text
 from .store import Store
 from .suites import SuiteRow, baseline_algorithms, suite_ranking
 from .verdict import DEFAULT_POWER, Outcome, check_bias, evaluate, study_verdict
@@ -289,7 +290,7 @@ def shown(value: TableValue, digits: int | None) -> str:
 
 
 def _markdown_cell(text: str) -> str:
-    return text.replace("|", "\\|")
+    return markdown_cell(text)
 
 
 def markdown_table(table: Table) -> list[str]:
@@ -306,7 +307,9 @@ def markdown_table(table: Table) -> list[str]:
 
 
 def markdown_section(table: Table, level: str = "##") -> list[str]:
-    return [f"{level} {table.title}", "", table.note, "", *markdown_table(table), ""]
+    # The title may hold a scene stem: one line, no raw HTML.
+    return [f"{level} {markdown_cell(table.title)}", "", markdown_text(table.note), "",
+            *markdown_table(table), ""]
 
 
 def job_notes(m: Measurements) -> list[str]:
@@ -320,43 +323,51 @@ def job_notes(m: Measurements) -> list[str]:
 
 def format_markdown(report: Report, per_seed: bool = False) -> str:
     m = report.measurements
-    lines = [f"# Study `{m.study}`", "", f"Claim: {m.claim}", ""]
+    lines = [f"# Study `{m.study}`", "", f"Claim: {markdown_text(m.claim)}", ""]
     if report.verdict:
         lines += [f"**Verdict: {report.verdict}.**", ""]
     tables = [per_seed_table(m)] if per_seed else report_tables(report)
     for table in tables:
         lines += markdown_section(table)
-    notes = job_notes(m)
+    notes = [markdown_text(note) for note in job_notes(m)]
     lines += [notes[0], *[f"- {note}" for note in notes[1:]]]
     return "\n".join(lines) + "\n"
 
 
 def _csv_value(value: TableValue) -> TableValue:
-    return "" if value is None or (isinstance(value, float) and math.isnan(value)) else value
+    return "" if value is None or (isinstance(value, float) and math.isnan(value)) \
+        else csv_cell(value)
 
 
-def format_csv(report: Report, per_seed: bool = False) -> str:
-    """The comparison table, one column per axis (or the per-seed rows); then, after a blank
-    line each, the slopes, equal-time and bias tables and the expectations with the verdict as
-    their last row."""
+def output_tables(report: Report, per_seed: bool = False) -> dict[str, Table]:
+    """The tables csv and json output one at a time, by their `--table` names in reading order:
+    `cells` is the comparison table with one column per axis (or, per seed, one row per job),
+    then suite, slopes, cost, equal-time, bias and expectations where the study has them
+    (report_tables.TABLE_NAMES)."""
     m = report.measurements
+    if per_seed:
+        return {"cells": per_seed_table(m)}
+    # A suite's rows carry their scene (a column and a part of each label).
+    tables = {"cells": comparison_table(m, axes=True)}
+    for table in (suite_table(report), slope_table(m), cost_table(m), equal_time_table(m),
+                  bias_table(report)):
+        if table:
+            tables[table.id] = table
+    if report.outcomes:
+        tables["expectations"] = expectation_table(report)
+    return tables
+
+
+def format_csv(report: Report, per_seed: bool = False, table: str = "cells") -> str:
+    """One table of output_tables() as one csv file (a spreadsheet or csv reader takes only
+    one); the expectations end with the verdict as their last row."""
+    chosen = output_tables(report, per_seed)[table]
     buffer = io.StringIO()
     writer = csv.writer(buffer, lineterminator="\n")
-    if per_seed:
-        tables = [per_seed_table(m)]
-    else:
-        # A suite's rows carry their scene (a column and a part of each label).
-        tables = [t for t in (comparison_table(m, axes=True), suite_table(report),
-                              slope_table(m), cost_table(m), equal_time_table(m),
-                              bias_table(report)) if t]
-        tables += [expectation_table(report)] if report.outcomes else []
-    for index, table in enumerate(tables):
-        if index:
-            writer.writerow([])
-        writer.writerow([column.key for column in table.columns])
-        writer.writerows([[_csv_value(v) for v in row] for row in table.rows])
-        if table.id == "expectations":
-            writer.writerow(["verdict", "", report.verdict, ""])
+    writer.writerow([csv_cell(column.key) for column in chosen.columns])
+    writer.writerows([[_csv_value(v) for v in row] for row in chosen.rows])
+    if chosen.id == "expectations":
+        writer.writerow(["verdict", "", report.verdict, ""])
     return buffer.getvalue()
 
 
@@ -375,8 +386,12 @@ def _records(table: Table) -> list[JsonObject]:
     return [{c.key: v for c, v in zip(table.columns, row, strict=True)} for row in table.rows]
 
 
-def format_json(report: Report, per_seed: bool = False) -> str:
+def format_json(report: Report, per_seed: bool = False, table: str | None = None) -> str:
+    """The whole report as one document, or with `table` that table's rows alone."""
     m = report.measurements
+    if table is not None:
+        return json.dumps(_finite(_records(output_tables(report, per_seed)[table])),
+                          indent=2) + "\n"
     document = {"study": m.study, "claim": m.claim, "metric": m.metric,
                 "fit_metric": m.fit_metric, "axis_keys": m.axis_keys,
                 "verdict": report.verdict,
@@ -388,10 +403,10 @@ def format_json(report: Report, per_seed: bool = False) -> str:
     else:
         document["rows"] = _records(comparison_table(m, axes=True))
         document["slopes"] = [asdict(slope) for _, slope in sorted(m.slopes.items())]
-        for table in (suite_table(report), cost_table(m), equal_time_table(m),
+        for extra in (suite_table(report), cost_table(m), equal_time_table(m),
                       bias_table(report)):
-            if table:
-                document[table.id.replace("-", "_")] = _records(table)
+            if extra:
+                document[extra.id.replace("-", "_")] = _records(extra)
     return json.dumps(_finite(document), indent=2) + "\n"
 
 

@@ -21,7 +21,7 @@ from urllib.parse import unquote
 
 from .canonical import Json, JsonObject
 from .json_depth import nesting_depth_error
-from .quoting import quote
+from .quoting import quote, short
 
 GLB_MAGIC = b"glTF"   # glTF 2.0 spec 4.4.2; the renderer tells the formats apart the same way
 GLB_JSON_CHUNK = 0x4E4F534A
@@ -30,6 +30,11 @@ DATA_URI_HEADERS = ("data:application/octet-stream;base64,", "data:application/g
                     "data:image/jpeg;base64,", "data:image/png;base64,", "data:image/bmp;base64,",
                     "data:image/gif;base64,", "data:text/plain;base64,")
 _SCHEME = re.compile(r"^[A-Za-z][A-Za-z0-9+.-]*:")
+# The most bytes a scene file or a file it names may have, as the renderer's SceneFolder: every
+# file is sized before it is read (a sparse 2 GiB file behind byteLength 12 is refused at once).
+MAX_FILE_BYTES = 1 << 31
+# A buffer's file may be its byteLength and up to 3 bytes of padding long (glTF 2.0, 3.6.1.2).
+BUFFER_PADDING_BYTES = 3
 
 
 @dataclass(frozen=True)
@@ -79,14 +84,30 @@ def _document(data: bytes) -> JsonObject:
     return document
 
 
-def _uris(document: JsonObject) -> Iterator[tuple[str, Json]]:
-    """(where, uri) of every buffer and image that has one (glTF 2.0 §3.6.1, §3.8.4)."""
+def _uris(document: JsonObject) -> Iterator[tuple[str, Json, int]]:
+    """(where, uri, most bytes its file may have) of every buffer and image that has a uri
+    (glTF 2.0 §3.6.1, §3.8.4): a buffer's byteLength and padding, else MAX_FILE_BYTES."""
     for section in ("buffers", "images"):
         entries = document.get(section, [])
         for index, entry in enumerate(entries if isinstance(entries, list) else []):
             uri = entry.get("uri") if isinstance(entry, dict) else None
-            if uri is not None:
-                yield f"{section}[{index}].uri", uri
+            if uri is None:
+                continue
+            length = entry.get("byteLength") if section == "buffers" else None
+            limit = MAX_FILE_BYTES
+            if isinstance(length, int) and not isinstance(length, bool) and length >= 0:
+                limit = min(limit, length + BUFFER_PADDING_BYTES)
+            yield f"{section}[{index}].uri", uri, limit
+
+
+def _size_problem(path: Path, limit: int) -> str | None:
+    """Why the file at `path` is too large to read (sized, not read), or None."""
+    size = path.stat().st_size
+    if size <= limit:
+        return None
+    what = "the 2 GiB a scene file may have" if limit == MAX_FILE_BYTES else \
+        f"its byteLength and {BUFFER_PADDING_BYTES} bytes of padding ({limit})"
+    return f"is {size} bytes, more than {what}; refused before reading"
 
 
 def _check_data_uri(uri: str) -> str | None:
@@ -122,10 +143,22 @@ def _relative_file(uri: str, folder: Path) -> tuple[str | None, str | None]:
 
 def load_scene_bundle(path: Path) -> SceneBundle:
     """Reads the scene and its external files. Raises ValueError naming the scene file and the
-    URI that is refused; whether the scene is valid glTF beyond that is the renderer's to say."""
-    path = Path(path)
+    URI that is refused; whether the scene is valid glTF beyond that is the renderer's to say.
+    A path the system cannot open (a 5000-character name, a loop of links) is a ValueError
+    too, the path quoted short."""
+    try:
+        return _load_scene_bundle(Path(path))
+    except OSError as error:
+        raise ValueError(f"scene file {short(str(path))} cannot be opened: "
+                         f"{error.strerror or error}") from error
+
+
+def _load_scene_bundle(path: Path) -> SceneBundle:
     if not path.is_file():
         raise ValueError(f"scene file {path} does not exist")
+    problem = _size_problem(path, MAX_FILE_BYTES)
+    if problem:
+        raise ValueError(f"scene file {path} {problem}")
     main = path.read_bytes()
     try:
         document = _document(main)
@@ -133,13 +166,15 @@ def load_scene_bundle(path: Path) -> SceneBundle:
         raise ValueError(f"scene file {path} is not glTF: {error}") from error
     folder = path.resolve().parent
     files = {path.name: main}
-    for where, uri in _uris(document):
+    for where, uri, limit in _uris(document):
         if not isinstance(uri, str):
             raise ValueError(f"scene file {path}: {where}: expected a string, got {quote(uri)}")
         if uri.startswith("data:"):
             name, problem = None, _check_data_uri(uri)
         else:
             name, problem = _relative_file(uri, folder)
+        if name is not None and not problem:
+            problem = _size_problem(folder / name, limit)
         if problem:
             raise ValueError(f"scene file {path}: {where} {quote(uri)}: {problem}")
         if name is not None:

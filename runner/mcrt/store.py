@@ -8,6 +8,7 @@ import os
 import signal
 import socket
 import sqlite3
+import sys
 import time
 import uuid
 from collections.abc import Callable, Iterator, Sequence
@@ -312,21 +313,53 @@ def _read_only_part(path: Path) -> Path | None:
     return None
 
 
-# What a read-only Store runs: SELECT (with CTEs), the reads and functions in it, and the
-# PRAGMAs that describe the schema. Everything else is refused when the statement is prepared;
-# mode=ro alone would still let ATTACH create files and VACUUM INTO write a copy anywhere.
-READ_ONLY_ACTIONS = {sqlite3.SQLITE_SELECT, sqlite3.SQLITE_READ, sqlite3.SQLITE_FUNCTION,
-                     sqlite3.SQLITE_RECURSIVE}
+# What a read-only Store runs: SELECT (with CTEs), the reads and the allowed functions in it,
+# and the PRAGMAs that describe the schema. Everything else is refused when the statement is
+# prepared; mode=ro alone would still let ATTACH create files and VACUUM INTO write a copy
+# anywhere. Denying every other PRAGMA also denies writable_schema, which is most of what
+# SQLite's defensive mode (SQLITE_DBCONFIG_DEFENSIVE) guards; Python 3.11 cannot set that flag
+# (Connection.setconfig is 3.12's), so Store sets it where it can. (Not trusted_schema=OFF:
+# SQLite 3.40 then refuses json_extract in the study_results view as "unsafe".)
+READ_ONLY_ACTIONS = {sqlite3.SQLITE_SELECT, sqlite3.SQLITE_READ, sqlite3.SQLITE_RECURSIVE}
 SCHEMA_PRAGMAS = {"table_info", "table_xinfo", "table_list", "index_list", "index_info",
                   "index_xinfo", "foreign_key_list"}
+# The SQL functions a query may call (lower case, as SQLite names them to the authorizer):
+# SQLite's core scalar, aggregate, window, date, math and JSON functions, and mcrt_located.
+# Not fts3_tokenizer (returns a heap pointer, registers code), load_extension, or the
+# sqlite_* introspection; zeroblob and randomblob are out too (a 2 GB blob in one call).
+ALLOWED_FUNCTIONS = frozenset("""
+    abs changes char coalesce concat concat_ws format glob hex ifnull iif instr
+    last_insert_rowid length like likelihood likely lower ltrim max min nullif octet_length
+    printf quote random replace round rtrim sign soundex substr substring total_changes trim
+    typeof unhex unicode unlikely upper
+    avg count group_concat string_agg sum total
+    row_number rank dense_rank percent_rank cume_dist ntile lag lead first_value last_value
+    nth_value
+    date time datetime julianday unixepoch strftime timediff
+    acos acosh asin asinh atan atan2 atanh ceil ceiling cos cosh degrees exp floor ln log
+    log10 log2 mod pi pow power radians sin sinh sqrt tan tanh trunc
+    json json_array json_array_length json_error_position json_extract json_insert
+    json_object json_patch json_quote json_remove json_replace json_set json_type json_valid
+    json_group_array json_group_object
+    mcrt_located
+""".split())
+# The largest string or blob a read-only query may build (SQLite's default is 1e9 bytes): a
+# query such as printf('%.*c', 2e9, 'x') stops with "string or blob too big", not out of memory.
+QUERY_MAX_LENGTH = 100_000_000
 
 
-def _read_only_authorizer(action: int, argument: str | None, _argument2: str | None,
+def _read_only_authorizer(action: int, argument: str | None, argument2: str | None,
                           _database: str | None, _trigger: str | None) -> int:
     if action in READ_ONLY_ACTIONS or (action == sqlite3.SQLITE_PRAGMA
                                        and argument in SCHEMA_PRAGMAS):
         return sqlite3.SQLITE_OK
+    if action == sqlite3.SQLITE_FUNCTION and (argument2 or "").lower() in ALLOWED_FUNCTIONS:
+        return sqlite3.SQLITE_OK
     return sqlite3.SQLITE_DENY
+
+
+class NewerSchema(sqlite3.DatabaseError):
+    """A database written by a newer runner: its schema version is above this runner's."""
 
 
 class QueryStopped(Exception):
@@ -375,8 +408,26 @@ class Store:
         if not read_only:
             self._migrate()   # before foreign keys go on: a migration may rebuild a table
         self._db.execute("PRAGMA foreign_keys=ON")
+        if sys.version_info >= (3, 12):   # Python 3.12 on: SQLite's defensive mode itself
+            self._db.setconfig(sqlite3.SQLITE_DBCONFIG_DEFENSIVE, True)
         if read_only:
+            self._check_schema_version()
+            self._db.setlimit(sqlite3.SQLITE_LIMIT_LENGTH, QUERY_MAX_LENGTH)
+            self._db.execute("PRAGMA query_only=ON")
             self._db.set_authorizer(_read_only_authorizer)
+
+    def _check_schema_version(self) -> None:
+        """A read-only Store refuses a newer runner's database, as a migrating one does."""
+        try:
+            row = self._db.execute("SELECT version FROM schema_version").fetchone()
+        except sqlite3.OperationalError:
+            return   # no such table: an empty file, which every query then finds empty
+        version = row["version"] if row else 0
+        if not isinstance(version, int) or version > SCHEMA_VERSION:
+            self._db.close()
+            raise NewerSchema(f"schema version {version!r} is not one this runner knows (it "
+                              f"knows 1..{SCHEMA_VERSION}): written by a newer mcrt? Use that "
+                              f"version, or another --db")
 
     def _check_intact(self) -> None:
         """Refuses a damaged file before anything writes to it (even the WAL switch writes the
@@ -416,9 +467,10 @@ class Store:
             db.execute("CREATE TABLE IF NOT EXISTS schema_version (version INTEGER NOT NULL)")
             row = db.execute("SELECT version FROM schema_version").fetchone()
             version = row["version"] if row else 0
-            if version > SCHEMA_VERSION:
-                raise RuntimeError(f"{self.path}: schema version {version} is newer than this "
-                                   f"runner's {SCHEMA_VERSION}")
+            if not isinstance(version, int) or version > SCHEMA_VERSION:
+                raise NewerSchema(f"schema version {version!r} is not one this runner knows "
+                                  f"(it knows 1..{SCHEMA_VERSION}): written by a newer mcrt? "
+                                  f"Use that version, or another --db")
             for script in MIGRATIONS[version:]:
                 if callable(script):
                     script(db)
@@ -613,6 +665,17 @@ class Store:
             batch = identities[start:start + 500]
             found.update((row["identity"], row["status"]) for row in self.query(
                 f"SELECT identity, status FROM jobs WHERE identity IN "
+                f"({', '.join('?' * len(batch))})", batch))
+        return found
+
+    def result_images_by_identity(self, identities: list[str]) -> dict[str, sqlite3.Row]:
+        """identity -> (image_path, image_checksum) of the finished jobs among `identities`."""
+        found: dict[str, sqlite3.Row] = {}
+        for start in range(0, len(identities), 500):   # SQLite's bound-parameter limit
+            batch = identities[start:start + 500]
+            found.update((row["identity"], row) for row in self.query(
+                f"SELECT j.identity, mcrt_located(r.image_path) AS image_path, r.image_checksum "
+                f"FROM jobs j JOIN results r ON r.job_id = j.id WHERE j.identity IN "
                 f"({', '.join('?' * len(batch))})", batch))
         return found
 

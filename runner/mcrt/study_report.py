@@ -13,6 +13,7 @@ from pathlib import Path
 from . import integrate_study, plot
 from .canonical import JsonObject, file_checksum
 from .config import INTEGRATE_KIND
+from .output_escaping import markdown_cell, markdown_text
 from .report import (
     Report,
     build_report,
@@ -56,13 +57,13 @@ def _machine() -> str:
 
 
 def _cell(text: str) -> str:
-    """Text for a Markdown table cell: a bare | would end the cell."""
-    return text.replace("|", "\\|")
+    """Text for a Markdown table cell: a bare | would end the cell, a newline the row."""
+    return markdown_cell(text)
 
 
 def _verdict_section(report: Report, reading: str) -> list[str]:
     lines = markdown_section(expectation_table(report))
-    return lines + ([f"Reading: {reading}", ""] if reading else [])
+    return lines + ([f"Reading: {markdown_text(reading)}", ""] if reading else [])
 
 
 def _measured(store: Store, study_name: str, config: JsonObject,
@@ -92,11 +93,11 @@ def write_study_report(store: Store, study_name: str, folder: Path, renderer_ver
     # Times of single integrations are mostly process start-up: no equal-time table for them.
     tables = measured_tables(report, config.get("kind") != INTEGRATE_KIND)
     notes = job_notes(m)
-    lines = [f"# Study `{study_name}`", "", f"**Claim.** {config['claim']}", "",
+    lines = [f"# Study `{study_name}`", "", f"**Claim.** {markdown_text(config['claim'])}", "",
              f"**Verdict: {report.verdict}.**", "",
              *_verdict_section(report, config.get("reading", "")),
              *[line for table in tables for line in markdown_section(table)],
-             notes[0], *[f"- {note}" for note in notes[1:]], "",
+             markdown_text(notes[0]), *[f"- {markdown_text(note)}" for note in notes[1:]], "",
              "## Plots", "", *[f"![{path.stem}]({path.name})" for path in plots], "",
              "## Reproduce", "", "```", command, "```", "",
              f"Renderer `mcrt-render --version` {renderer_version}"

@@ -187,6 +187,12 @@ def summarize_plan(store: Store | None, plan: PlannedStudy, workers: int) -> Pla
               for reference in plan.references.values() for index in range(reference.recipe.chunks)]
     identities = [identity for _, identity, _ in plan.jobs] + [identity for _, identity in chunks]
     known = store.statuses_by_identity(identities) if store else {}
+    # A render whose image is gone, truncated or overwritten is not done: `run` renders it again.
+    images = store.result_images_by_identity(identities) if store else {}
+    for identity, row in images.items():
+        if known.get(identity) == "done" and not _file_intact(row["image_path"],
+                                                               row["image_checksum"]):
+            known[identity] = "pending"
     statuses = [known.get(identity, "pending") for _, identity, _ in plan.jobs]
     left_samples = sum(planned.spp * _pixels_of(planned.job)
                        for (planned, _, _), status in zip(plan.jobs, statuses, strict=True)
