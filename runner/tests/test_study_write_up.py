@@ -123,7 +123,10 @@ def test_render_study_write_up_has_verdict_bias_and_plots(tmp_path, renderer):
     header, first = csv_blocks.splitlines()[:2]
     assert header.startswith("algorithm,integrator.nee,spp,seeds,rmse_mean,")
     assert first.startswith("integrator.nee=false,false,1,4,")
-    assert csv_blocks.rstrip().endswith("verdict,,not settled,")
+    # One table per csv output: the verdict ends the expectations table.
+    expectations = mcrt(tmp_path, renderer, "report", "tiny-render", "--format", "csv",
+                        "--table", "expectations").stdout
+    assert expectations.rstrip().endswith("verdict,,not settled,")
     per_seed = mcrt(tmp_path, renderer, "report", "tiny-render", "--per-seed", "--format",
                     "json").stdout
     assert len(json.loads(per_seed)["per_seed"]) == 3 * 2 * 4
