@@ -61,7 +61,7 @@ def _load_plan(args: argparse.Namespace) -> "tuple[PlannedStudy, Path]":
     if too_large:   # counted before a single job is built: one line, exit 2
         print(f"{args.config}: {too_large}", file=sys.stderr)
         sys.exit(EXIT_BAD_INPUT)
-    from .job_check import check_jobs_with_renderer   # numpy and the rest: after the count
+    from .job_check import check_jobs_with_renderer  # numpy and the rest: after the count
     from .measurements import scene_label
     from .study_run import plan_study
 
