@@ -123,7 +123,10 @@ def substitute_placeholders(command: str, scheduler: str | None) -> str:
 def shrink_study(config: dict) -> dict:
     """A shipped config cut to a study that runs in seconds, keeping its axes and names."""
     config = json.loads(json.dumps(config))
-    config["seeds"] = config["seeds"][:TINY["seeds"]]
+    # A range of seeds shrinks to its first look's, as a list.
+    seeds = config["seeds"]
+    config["seeds"] = (list(range(seeds["min"])) if isinstance(seeds, dict) else seeds)[
+        :TINY["seeds"]]
     if config.get("kind") == "integrate":
         config["counts"] = config["counts"][:TINY["spp_values"]]
         config["trials"] = 2

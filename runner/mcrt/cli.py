@@ -28,10 +28,9 @@ from .paths import (
     report_files_unwritable,
 )
 from .report_tables import TABLE_NAMES
-from .suites import suite_plan_errors
+from .suites import expectation_labels, suite_plan_errors
 
 if TYPE_CHECKING:   # imported where used: `mcrt --help` starts without them
-    from .config import Study
     from .report import Report
     from .store import Store
     from .study_run import PlannedStudy
@@ -62,14 +61,12 @@ def _load_plan(args: argparse.Namespace) -> "tuple[PlannedStudy, Path]":
         print(f"{args.config}: {too_large}", file=sys.stderr)
         sys.exit(EXIT_BAD_INPUT)
     from .job_check import check_jobs_with_renderer  # numpy and the rest: after the count
-    from .measurements import scene_label
     from .study_run import plan_study
 
     plan = plan_study(study, renderer_version(renderer), renderer_canonicalizer(str(renderer)))
-    labels = sorted({planned.algorithm for planned, _, _ in plan.jobs})
-    if isinstance(study, Study) and "scene" in study.axes:   # a suite: across scenes, too
-        labels += sorted({f"scene={scene_label(planned.job)} {planned.algorithm}"
-                          for planned, _, _ in plan.jobs})
+    labels = expectation_labels(
+        [(planned.job, planned.variant, planned.algorithm) for planned, _, _ in plan.jobs],
+        isinstance(study, Study) and "scene" in study.axes)
     errors = expectation_errors(study.raw.get("expectations"), labels)
     check = check_jobs_with_renderer(plan, str(renderer), args.jobs or os.cpu_count() or 1)
     for warning in check.warnings:   # the scene's: what the renderer ignored or repaired

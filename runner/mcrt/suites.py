@@ -54,6 +54,15 @@ def baseline_job_errors(baseline: Json, jobs: Sequence[LabelledJob]) -> list[str
             f"so it picks one"]
 
 
+def expectation_labels(jobs: Sequence[LabelledJob], suite: bool) -> list[str]:
+    """The names an expectation may give an algorithm: its labels, and in a scene suite also
+    the scene-qualified ones ("scene=cornell-box sampler=...") that compare across scenes."""
+    labels = sorted({label for _, _, label in jobs})
+    if suite:
+        labels += sorted({f"scene={scene_label(job)} {label}" for job, _, label in jobs})
+    return labels
+
+
 def suite_plan_errors(config: JsonObject, jobs: Sequence[LabelledJob]) -> list[str]:
     """Checks against the planned (job, variant, label) triples: the baseline picks one
     algorithm, and an expectation's `scene` names a scene of the study."""

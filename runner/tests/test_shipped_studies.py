@@ -9,6 +9,7 @@ from mcrt.canonical import renderer_canonicalizer
 from mcrt.config import IntegrationStudy, expectation_errors, load_study
 from mcrt.integrate_study import expand_points
 from mcrt.jobs import expand_jobs
+from mcrt.suites import expectation_labels
 from study_configs import REPO_ROOT
 
 CONFIGS = sorted((REPO_ROOT / "configs" / "studies").glob("*.json")) + [
@@ -24,7 +25,9 @@ def test_shipped_study_is_valid_and_judged(path, renderer):
         assert len(study.seeds) >= 4 and study.trials >= 2
     else:
         canonicalize = renderer_canonicalizer(renderer)
-        labels = sorted({planned.algorithm for planned in expand_jobs(study, canonicalize)})
+        labels = expectation_labels(
+            [(p.job, p.variant, p.algorithm) for p in expand_jobs(study, canonicalize)],
+            "scene" in study.axes)
         assert expectation_errors(study.raw["expectations"], labels) == []
         assert study.reference.spp >= 4096
         assert len(study.seeds) >= 4
