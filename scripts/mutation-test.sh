@@ -4,7 +4,7 @@
 #
 #   bash scripts/mutation-test.sh            # both parts, ~40 min on 2 cores
 #   bash scripts/mutation-test.sh python     # mutmut over runner/mcrt (config: runner/pyproject.toml)
-#   bash scripts/mutation-test.sh cpp [args] # universalmutator over the renderer (scripts/mutation_cpp.py)
+#   bash scripts/mutation-test.sh cpp [args] # universalmutator over every renderer source (scripts/mutation_cpp.py)
 #
 # Needs the dev extras (pip install -e 'runner[dev]': mutmut, universalmutator) and a configured
 # build/ (scripts/setup.sh). The C++ part mutates files in place and restores them; do not edit
@@ -22,6 +22,6 @@ if [ "$part" = all ] || [ "$part" = python ]; then
      "$VENV_BIN/mutmut" results --all true | awk '{print $NF}' | sort | uniq -c)
 fi
 if [ "$part" = all ] || [ "$part" = cpp ]; then
-  echo "== universalmutator: path tracer, lights, BSDFs, samplers"
+  echo "== universalmutator: every renderer source file"
   MUTATE="$VENV_BIN/mutate" "$VENV_BIN/python" scripts/mutation_cpp.py "$@"
 fi

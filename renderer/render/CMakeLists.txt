@@ -14,7 +14,7 @@ add_library(mcrt_render
 target_link_libraries(mcrt_render PUBLIC mcrt_util mcrt_samplers mcrt_scene mcrt_image embree Threads::Threads)
 
 mcrt_add_test(render_test adaptive_test.cpp emitter_visibility_test.cpp integrator_test.cpp job_test.cpp lights_test.cpp
-  packets_test.cpp ray_offset_test.cpp stability_test.cpp dimension_map_test.cpp mis_test.cpp multi_light_test.cpp
+  configuration_matrix_test.cpp packets_test.cpp ray_offset_test.cpp stability_test.cpp dimension_map_test.cpp mis_test.cpp multi_light_test.cpp
   partial_sets_test.cpp sampling_pdf_test.cpp)
 target_link_libraries(render_test PRIVATE mcrt_render)
 

@@ -28,6 +28,7 @@ mcrt_add_test(samplers_test
   zsobol_sampler_test.cpp
   padded_sobol_sampler_test.cpp
   discrepancy_test.cpp
+  distribution_test.cpp
   hashed_permutation_test.cpp
   unbiasedness_test.cpp)
 target_link_libraries(samplers_test PRIVATE mcrt_samplers)
