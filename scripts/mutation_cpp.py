@@ -106,6 +106,16 @@ CLI_PYTEST = ["tests/test_canonical_jobs.py", "tests/test_docs_commands.py",
               "tests/test_security_worker.py", "tests/test_versions_and_help.py",
               "tests/test_faults_processes.py", "tests/test_bench.py"]
 
+# folder -> the test targets that link its library (every ctest test is run for them)
+FOLDER_TARGETS = {
+    "render": ["render_test"],
+    "samplers": ["samplers_test", "render_test"],
+    "image": ["film_test", "image_io_test", "metrics_test", "compare_command_test", "render_test"],
+    "scene": ["gltf_loader_test", "scene_folder_test", "render_test"],
+    "util": ["util_test", "samplers_test", "render_test"],
+    "cmd": ["mcrt-render", "compare_command_test"],
+}
+
 NOT_SOURCES = ("_test.cpp", "_test_support.h", "_test_util.h")
 
 
@@ -117,12 +127,13 @@ def source_files():
 
 
 def plan(relative):
-    """(build targets or None for all, ctest regex or None for all, pytest files) of a file."""
+    """(build targets, ctest regex or None for all, pytest files) of a file."""
     if relative in TARGETS:
         targets, regex = TARGETS[relative]
         extra = "|".join(EXTRA_SUITES[t] for t in targets if t in EXTRA_SUITES)
         return targets, f"({regex})|^({extra})", []
-    return None, None, CLI_PYTEST if relative.startswith("renderer/cmd/") else []
+    folder = relative.split("/")[1]
+    return FOLDER_TARGETS[folder], None, CLI_PYTEST if folder == "cmd" else []
 
 
 def run(command, timeout):
@@ -234,12 +245,11 @@ def main():
     tally = {"killed": 0, "survived": 0, "uncompilable": 0}
     survivors, uncompilable = [], []
     checks = syntax_checks(args.build_dir, files)
-    # The unmutated tests must pass, once for each distinct plan.
-    distinct = {(tuple(t or ()), r, tuple(p)) for t, r, p in plans.values()}
-    for targets, regex, pytest_files in sorted(distinct, key=str):
-        if not (build(args.build_dir, targets)
-                and tests_pass(args.build_dir, regex, pytest_files, args.test_timeout)):
-            sys.exit(f"mutation_cpp: the unmutated build or tests fail for {targets} {regex}")
+    # The unmutated tests must pass: every ctest test covers each plan's subset.
+    pytest_files = sorted({f for _, _, files_of_plan in plans.values() for f in files_of_plan})
+    if not (build(args.build_dir, None)
+            and tests_pass(args.build_dir, None, pytest_files, args.test_timeout)):
+        sys.exit("mutation_cpp: the unmutated build or tests fail")
     print(f"mutation_cpp: {len(files)} files, order: {' '.join(files)}", flush=True)
     with tempfile.TemporaryDirectory() as folder:
         queues = {}
