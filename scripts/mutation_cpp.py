@@ -164,13 +164,22 @@ def tests_pass(build_dir, regex, pytest_files, timeout):
 
 
 def including_unit(relative, commands):
-    """A translation unit of compile_commands.json that includes the header `relative`:
-    a renderer source first, else a test."""
-    include = f'#include "{Path(relative).relative_to("renderer")}"'
+    """A translation unit of compile_commands.json that includes the header `relative`, directly
+    or through other headers: a renderer source first, else a test."""
+    headers, seen = [relative], {relative}
+    sources = sorted((ROOT / "renderer").rglob("*.h"))
     units = sorted(commands, key=lambda unit: (unit.name.endswith("_test.cpp"), str(unit)))
-    for unit in units:
-        if unit.is_file() and include in unit.read_text(errors="replace"):
-            return unit
+    while headers:
+        header = headers.pop(0)
+        include = f'#include "{Path(header).relative_to("renderer")}"'
+        for unit in units:
+            if unit.is_file() and include in unit.read_text(errors="replace"):
+                return unit
+        for other in sources:
+            name = str(other.relative_to(ROOT))
+            if name not in seen and include in other.read_text(errors="replace"):
+                seen.add(name)
+                headers.append(name)
     return None
 
 
