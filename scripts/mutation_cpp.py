@@ -101,10 +101,11 @@ INCLUDED_BY = {
 # configuration matrix renders every job key, the distribution tests every randomized sampler.
 EXTRA_SUITES = {"render_test": "ConfigurationMatrix", "samplers_test": "SamplerDistribution"}
 
-# The end-to-end tests that run mcrt-render itself, for mutants of the command line.
-CLI_PYTEST = ["tests/test_canonical_jobs.py", "tests/test_docs_commands.py",
-              "tests/test_security_worker.py", "tests/test_versions_and_help.py",
-              "tests/test_faults_processes.py", "tests/test_bench.py"]
+# The end-to-end tests that run mcrt-render itself, for mutants of the command line
+# (test_docs_commands.py is left out: it runs whole studies, minutes per mutant).
+CLI_PYTEST = ["tests/test_canonical_jobs.py", "tests/test_security_worker.py",
+              "tests/test_versions_and_help.py", "tests/test_faults_processes.py",
+              "tests/test_bench.py"]
 
 # folder -> the test targets that link its library (every ctest test is run for them)
 FOLDER_TARGETS = {
