@@ -602,9 +602,6 @@ def parse_study(raw: JsonObject, config_path: Path) -> Study:
     scenes = _check_study_scenes(base_job, axes, config_path, errors)
     variants = _check_variants(raw.get("variants"), axes, errors)
     reference = _check_reference(raw.get("reference"), config_path, scenes, errors)
-    if reference and reference.scene and "scene" in axes:
-        errors.append("reference.scene: one reference scene cannot stand for every scene of "
-                      "axes.scene; drop one of them")
     seed_base = reference.seed_base if reference else DEFAULT_SEED_BASE
     seeds = _check_seeds(raw.get("seeds"), seed_base, errors)
     algorithm_keys = _check_algorithm(raw.get("algorithm"), axes, variants, errors)

@@ -102,9 +102,11 @@ def test_reference_scene_replaces_the_jobs_scene_in_the_reference(write_config, 
     job = planned(study, renderer).jobs[0][0].job
     own = plan_reference(job, study.scene.digest, unit_study.reference, "test")
     assert own.identity != reference.identity
-    with_axis = suite_config(reference={"spp": 64, "chunks": 2, "scene": unit})
-    assert errors_of(write_config(with_axis)) == [
-        "reference.scene: one reference scene cannot stand for every scene of axes.scene; "
-        "drop one of them"]
+    # With a scene axis, every scene is measured against the one reference (transformed copies
+    # of one scene, compared with each other: hard-offset-1e5).
+    with_axis = load_study(write_config(suite_config(
+        reference={"spp": 64, "chunks": 2, "scene": unit})))
+    assert [r.identity for r in planned(with_axis, renderer).references.values()] == [
+        reference.identity]
     missing = minimal_config(reference={"spp": 64, "chunks": 2, "scene": "nope.gltf"})
     assert errors_of(write_config(missing))[0].startswith("reference.scene: scene file ")
