@@ -211,9 +211,15 @@ def test_readout_and_error_view_match_the_exr(page, study):
     page.select_option("#view-kind", "relative")
     _wait_drawn(page)
     _hover_pixel(page, x, y)
-    relative = (np.abs(render[y, x] - reference[y, x]) / np.sqrt(reference[y, x] ** 2 + 0.01))
-    assert float(page.text_content("#readout-a .error")) == pytest.approx(relative.mean(),
-                                                                          rel=4 * HALF_RELATIVE)
+    scale = np.sqrt(reference[y, x] ** 2 + 0.01)
+    relative = np.abs(render[y, x] - reference[y, x]) / scale
+    # The page reads half floats: each value is off by up to HALF_RELATIVE of itself, so the
+    # difference by that much of the two magnitudes (not of the difference), and the scale by
+    # that much of itself.
+    rounding = (HALF_RELATIVE * ((np.abs(render[y, x]) + np.abs(reference[y, x])) / scale
+                                 + relative)).mean()
+    shown_relative = float(page.text_content("#readout-a .error"))
+    assert abs(shown_relative - relative.mean()) <= rounding + PRINT_RELATIVE * relative.mean()
     _shot(page, "relative-error")
 
 
