@@ -9,6 +9,7 @@ import statistics
 
 import numpy as np
 from conftest import tiny_study
+from mcrt.measurements import EQUAL_TIME_POINTS
 
 COST = {"spp": 4, "repeats": 3}
 
@@ -44,7 +45,7 @@ def test_cost_timings_interleave_and_the_equal_time_table_uses_the_fastest(mcrt)
         lines[algorithm] = (slope, intercept, min(times), max(times))
     low = max(line[2] for line in lines.values())
     high = min(line[3] for line in lines.values())
-    common = np.exp(np.linspace(math.log(low), math.log(high), 5))
+    common = np.exp(np.linspace(math.log(low), math.log(high), EQUAL_TIME_POINTS))
     for row in report["equal_time"]:
         slope, intercept, _, _ = lines[row["algorithm"]]
         values = [v for k, v in row.items() if k.startswith("at_")]
