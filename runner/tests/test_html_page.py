@@ -48,7 +48,9 @@ def test_script_json_cannot_close_its_script_element():
 def test_verdict_shows_every_expectation_or_says_there_is_none():
     measurements = aggregate("t", "", [])
     assert "no verdict: the config has no expectations" in _verdict(Report(measurements))
-    outcome = Outcome(0, "slope", "holds", "slope <b>-0.5</b>", "-0.5", "MC rate")
+    outcome = Outcome(0, "slope", "holds", "slope <b>-0.5</b>", "-0.5", "MC rate",
+                      "the slope's interval inside [-0.55, -0.45]")
     shown = _verdict(Report(measurements, [{"type": "slope"}], [outcome], "holds"))
     assert "Verdict: <strong>holds</strong>" in shown
-    assert "<td>MC rate</td><td>holds</td><td>slope &lt;b&gt;-0.5&lt;/b&gt;</td>" in shown
+    assert ("<td>MC rate</td><td>the slope&#x27;s interval inside [-0.55, -0.45]</td>"
+            "<td>holds</td><td>slope &lt;b&gt;-0.5&lt;/b&gt;</td>") in shown
